@@ -12,7 +12,8 @@ find_package(rosgraph_msgs REQUIRED)
 # loopback_only.cpp: keeps roscpp's XML-RPC server on 127.0.0.1 (see the file).
 add_executable(sim_bridge sim_bridge_node.cpp loopback_only.cpp)
 target_include_directories(sim_bridge SYSTEM PRIVATE ${roscpp_INCLUDE_DIRS} ${rosgraph_msgs_INCLUDE_DIRS})
-target_link_libraries(sim_bridge PRIVATE sim_bridge_can_bridge pixelrig_ros_msgs ${roscpp_LIBRARIES}
+# plant_standalone for its time series (the truth CSV the campaign runner judges).
+target_link_libraries(sim_bridge PRIVATE sim_bridge_can_bridge plant_standalone pixelrig_ros_msgs ${roscpp_LIBRARIES}
   ${CMAKE_DL_LIBS})
 pixelrig_warnings(sim_bridge)
 

@@ -6,6 +6,7 @@
 //   sim_bridge _scenario:=config/scenarios/cubedealps_tumbling.yaml _can_interface:=vcan0
 //              [_mode:=stepped|realtime] [_step_timeout_s:=5] [_startup_timeout_s:=30]
 //              [_cage:=-1|0|1] [_wait_for_subscribers:=0] [_summary_file:=FILE]
+//              [_wait_for_truth_subscribers:=0] [_truth_csv:=FILE]
 //
 // ROS binds the loopback only: ROS_IP / ROS_HOSTNAME default to 127.0.0.1 and
 // ROS_MASTER_URI to http://127.0.0.1:11311; any other value is refused.
@@ -18,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -25,6 +27,7 @@
 #include "pixelrig_msgs/PlantState.h"
 #include "plant/plant.hpp"
 #include "socketcan.hpp"
+#include "time_series.hpp"
 
 namespace pixelrig::sim_bridge {
 namespace {
@@ -79,8 +82,10 @@ struct Params {
   double startup_timeout_s = 30.0;
   int cage = -1;  // -1: as the scenario says
   int wait_for_subscribers = 0;
+  int wait_for_truth_subscribers = 0;  // /plant/truth (a recorder of the run)
   std::string summary_file;
   std::string data_dir;
+  std::string truth_csv;  // the plant's time series (standalone/time_series.hpp), every output.interval_s
 };
 
 class Node {
@@ -92,8 +97,13 @@ class Node {
         garbage_stream_(scenario.seed, "bus_garbage"),
         cage_(p.cage < 0 ? scenario.cage_in_loop : p.cage > 0),
         state_pub_(nh.advertise<pixelrig_msgs::PlantState>("/plant/state", 100)),
+        truth_pub_(nh.advertise<pixelrig_msgs::PlantState>("/plant/truth", 100)),
         clock_pub_(nh.advertise<rosgraph_msgs::Clock>("/clock", 100)) {
     epoch_unix_s_ = kUnixAtJ2000 + plant_.propagator().config().orbit.epoch.days_utc * 86400.0;
+    rows_every_ = static_cast<std::uint64_t>(std::max(1.0, std::round(scenario.output_interval_s / scenario.step_s)));
+    if (!p.truth_csv.empty()) {
+      truth_ = std::make_unique<standalone::TimeSeriesWriter>(p.truth_csv, plant_, std::vector<std::string>{});
+    }
   }
 
   int open_bus() {
@@ -126,14 +136,16 @@ class Node {
  private:
   int wait_for_subscribers() {
     const int wanted = std::max(params_.wait_for_subscribers, cage_ ? 1 : 0);
-    if (wanted == 0) return kExitOk;
+    const int wanted_truth = params_.wait_for_truth_subscribers;
+    if (wanted == 0 && wanted_truth == 0) return kExitOk;
     const auto until = std::chrono::steady_clock::now() +
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(params_.startup_timeout_s));
-    while (static_cast<int>(state_pub_.getNumSubscribers()) < wanted) {
+    while (static_cast<int>(state_pub_.getNumSubscribers()) < wanted ||
+           static_cast<int>(truth_pub_.getNumSubscribers()) < wanted_truth) {
       if (g_stop || !ros::ok()) return kExitInterrupted;
       if (std::chrono::steady_clock::now() > until) {
-        failure_ = "no subscriber to /plant/state within " + fmt(params_.startup_timeout_s) + " s" +
+        failure_ = "not every subscriber to /plant/state and /plant/truth came within " + fmt(params_.startup_timeout_s) + " s" +
                    (cage_ ? " (the cage is in the loop: is cage_node running?)" : "");
         ROS_FATAL("sim_bridge: %s", failure_.c_str());
         return kExitTimeout;
@@ -186,12 +198,29 @@ class Node {
     m.solar_array_power_w = r.solar_array_power_w;
     m.propellant_remaining_kg = r.propellant_remaining_kg;
     m.thruster_firing = r.thruster_firing;
+    const plant::RunTotals& t = plant_.totals();
+    m.firing_time_s = t.firing_time_s;
+    m.impulse_n_s = t.impulse_n_s;
+    m.impulse_along_track_n_s = t.impulse_along_track_n_s;
+    m.propellant_used_kg = t.propellant_used_kg;
+    m.drag_impulse_n_s = t.drag_impulse_n_s;
+    m.abs_omega_change_rad_s = t.abs_omega_change_rad_s;
+    m.firing_outside_cone_s = t.firing_outside_cone_s;
+    m.firing_far_outside_cone_s = t.firing_far_outside_cone_s;
+    m.firing_not_full_sun_s = t.firing_not_full_sun_s;
     state_pub_.publish(m);
+    // /plant/truth: the same, every output.interval_s (what a recording of a long run keeps).
+    if (r.step % rows_every_ == 0 || plant_.finished()) truth_pub_.publish(m);
   }
 
   //! Puts this step's sensor and status frames (and any bus_garbage) on the bus.
   bool send_step_frames() {
-    std::vector<socketcan::Frame> frames = bridge_.step_frames(plant_.sample_sensors(), plant_);
+    const plant::SensorReadings readings = plant_.sample_sensors();
+    if (truth_) {
+      standalone::keep_latest(latest_, readings);
+      if (plant_.step_index() % rows_every_ == 0) truth_->write(plant_, latest_, {});
+    }
+    std::vector<socketcan::Frame> frames = bridge_.step_frames(readings, plant_);
     const std::size_t garbage = plant_.bus_garbage_frames();
     if (garbage > 0) {
       for (const auto& f : bridge_.garbage(garbage, garbage_stream_)) frames.push_back(f);
@@ -280,6 +309,7 @@ class Node {
       progress();
     }
     publish_state();  // the final state, t_end
+    write_final_truth();
     return kExitOk;
   }
 
@@ -298,7 +328,12 @@ class Node {
       progress();
     }
     publish_state();
+    write_final_truth();
     return kExitOk;
+  }
+
+  void write_final_truth() {
+    if (truth_ && plant_.step_index() % rows_every_ == 0) truth_->write(plant_, latest_, {});
   }
 
   void progress() {
@@ -349,10 +384,14 @@ class Node {
   bool cage_;
   socketcan::Socket bus_;
   ros::Publisher state_pub_;
+  ros::Publisher truth_pub_;
   ros::Publisher clock_pub_;
   double epoch_unix_s_ = 0.0;
   std::uint64_t overruns_ = 0;
   std::string failure_;
+  std::unique_ptr<standalone::TimeSeriesWriter> truth_;
+  std::uint64_t rows_every_ = 1;
+  plant::SensorReadings latest_;
 };
 
 }  // namespace
@@ -374,12 +413,14 @@ int main(int argc, char** argv) {
   pnh.param("startup_timeout_s", p.startup_timeout_s, p.startup_timeout_s);
   pnh.param("cage", p.cage, p.cage);
   pnh.param("wait_for_subscribers", p.wait_for_subscribers, p.wait_for_subscribers);
+  pnh.param("wait_for_truth_subscribers", p.wait_for_truth_subscribers, p.wait_for_truth_subscribers);
   pnh.param<std::string>("summary_file", p.summary_file, "");
   pnh.param<std::string>("data_dir", p.data_dir, "");
+  pnh.param<std::string>("truth_csv", p.truth_csv, "");
   // Parameters are per run: `_name:=value` arguments land on the parameter server and
   // would otherwise outlive this process and silently configure the next sim_bridge.
   for (const char* name : {"scenario", "can_interface", "mode", "step_timeout_s", "startup_timeout_s",
-                           "cage", "wait_for_subscribers", "summary_file", "data_dir"}) {
+                           "cage", "wait_for_subscribers", "wait_for_truth_subscribers", "summary_file", "data_dir", "truth_csv"}) {
     pnh.deleteParam(name);
   }
   if (p.scenario.empty()) {

@@ -39,14 +39,6 @@ void apply(const plant::ScriptedCommand& c, plant::Plant& plant, std::size_t ind
   }
 }
 
-void keep_latest(plant::SensorReadings& latest, const plant::SensorReadings& r) {
-  if (r.faraday_cup) latest.faraday_cup = r.faraday_cup;
-  if (r.gyro) latest.gyro = r.gyro;
-  if (r.sun_sensor) latest.sun_sensor = r.sun_sensor;
-  if (r.solar_array) latest.solar_array = r.solar_array;
-  if (r.gnss) latest.gnss = r.gnss;
-  if (r.magnetometer) latest.magnetometer = r.magnetometer;
-}
 
 }  // namespace
 

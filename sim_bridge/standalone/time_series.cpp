@@ -36,6 +36,10 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, const plant::Plant& 
   vec3(c, "thrust_body", "n");
   vec3(c, "torque_body", "n_m");
   c.push_back("thruster_firing");
+  // The run's totals so far (plant::RunTotals): what the campaign criteria check.
+  c.insert(c.end(), {"firing_time_s", "impulse_n_s", "impulse_along_track_n_s", "propellant_used_kg",
+                     "drag_impulse_n_s", "abs_omega_change_rad_s", "firing_outside_cone_s",
+                     "firing_far_outside_cone_s", "firing_not_full_sun_s"});
   if (gyro_) vec3(c, "gyro_rate", "rad_s");
   if (cup_) c.insert(c.end(), {"cup_current_face1_a", "cup_current_face2_a"});
   if (vat_) {
@@ -55,6 +59,15 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, const plant::Plant& 
                       "_kg, _n, _n_m, _a, _a_m2; others are dimensionless; empty = not sampled\n");
   for (std::size_t i = 0; i < c.size(); ++i) std::fprintf(file_, "%s%s", i ? "," : "", c[i].c_str());
   std::fprintf(file_, "\n");
+}
+
+void keep_latest(plant::SensorReadings& latest, const plant::SensorReadings& r) {
+  if (r.faraday_cup) latest.faraday_cup = r.faraday_cup;
+  if (r.gyro) latest.gyro = r.gyro;
+  if (r.sun_sensor) latest.sun_sensor = r.sun_sensor;
+  if (r.solar_array) latest.solar_array = r.solar_array;
+  if (r.gnss) latest.gnss = r.gnss;
+  if (r.magnetometer) latest.magnetometer = r.magnetometer;
 }
 
 TimeSeriesWriter::~TimeSeriesWriter() {
@@ -103,6 +116,12 @@ void TimeSeriesWriter::write(const plant::Plant& plant, const plant::SensorReadi
   v3(r.thrust_body_n);
   v3(r.torque_body_n_m);
   number(r.thruster_firing ? 1.0 : 0.0);
+  const plant::RunTotals& t = plant.totals();
+  for (const double x : {t.firing_time_s, t.impulse_n_s, t.impulse_along_track_n_s, t.propellant_used_kg,
+                         t.drag_impulse_n_s, t.abs_omega_change_rad_s, t.firing_outside_cone_s,
+                         t.firing_far_outside_cone_s, t.firing_not_full_sun_s}) {
+    number(x);
+  }
   if (gyro_) {
     if (latest.gyro) {
       v3(latest.gyro->rate_rad_s);

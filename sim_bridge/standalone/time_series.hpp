@@ -19,6 +19,10 @@
 
 namespace pixelrig::standalone {
 
+//! latest with every reading present in r replacing its own (sensors run at their own rates;
+//! a row carries each one's most recent sample).
+void keep_latest(plant::SensorReadings& latest, const plant::SensorReadings& r);
+
 class TimeSeriesWriter {
  public:
   //! Opens (truncates) path; throws std::runtime_error naming it if that fails.

@@ -19,3 +19,13 @@ float64 propellant_remaining_kg   # mission's main propellant (VAT fuel, DuPS pi
 float64[3] thrust_body_n          # thruster force this step, body frame
 float64[3] torque_body_n_m        # total external torque this step, body frame
 bool thruster_firing
+# The run's totals so far, from the truth (sim_bridge/plant/plant/plant.hpp, RunTotals)
+float64 firing_time_s             # time any thruster produced thrust [s]
+float64 impulse_n_s               # integral of |thrust| dt [N s]
+float64 impulse_along_track_n_s   # integral of thrust . v_hat dt (inertial velocity) [N s]
+float64 propellant_used_kg        # integral of the actuators' mass flow [kg]
+float64 drag_impulse_n_s          # integral of |drag| dt [N s]
+float64 abs_omega_change_rad_s    # sum of |omega_k+1 - omega_k| [rad/s]
+float64 firing_outside_cone_s     # Cube-de-ALPS: fired with the cup's true SN < SN_firing [s]
+float64 firing_far_outside_cone_s # ... with the cup's true SN < 1 [s]
+float64 firing_not_full_sun_s     # fired while sigma < 1 [s]

@@ -97,6 +97,9 @@ Plant::Plant(const Scenario& scenario, const PlantConfig& dynamics)
         magnetorquer_ = std::make_unique<Magnetorquer>(load_magnetorquer_config(mission));
       }
     }
+    if (vat_ && mission.has_value("faraday_cup")) {
+      cone_sn_firing_ = mission.child("faraday_cup").number("sn_firing", Range::closed(0.5, 100.0));
+    }
   } catch (const ConfigError& e) {
     throw ConfigError(scenario.mission_file + ": " + e.what());
   }
@@ -233,9 +236,42 @@ void Plant::advance() {
   if (hall_) out += hall_->step(t, dt, environment().shadow_fraction);
   const Eigen::Vector3d dipole =
       magnetorquer_ ? magnetorquer_->dipole_body_am2() : Eigen::Vector3d::Zero();
+  add_to_totals(out, dt);
+  const Eigen::Vector3d omega_before = truth().omega_body_rad_s;
   propagator_.step(out, dipole, dt);
+  totals_.abs_omega_change_rad_s += (truth().omega_body_rad_s - omega_before).norm();
   last_output_ = out;
   ++step_;
+}
+
+void Plant::add_to_totals(const ActuatorOutput& out, double dt_s) {
+  const TruthState& x = truth();
+  const EnvironmentSample& e = environment();
+  const Eigen::Vector3d dipole =
+      magnetorquer_ ? magnetorquer_->dipole_body_am2() : Eigen::Vector3d::Zero();
+  totals_.drag_impulse_n_s += propagator_.loads(out, dipole).drag_force_eci_n.norm() * dt_s;
+  totals_.propellant_used_kg += out.mass_flow_kg_s * dt_s;
+  if (!out.firing) return;
+  const Eigen::Vector3d force_eci = x.q_ib * out.force_body_n;
+  totals_.firing_time_s += dt_s;
+  totals_.impulse_n_s += force_eci.norm() * dt_s;
+  if (x.velocity_eci_m_s.norm() > 0.0) {
+    totals_.impulse_along_track_n_s += force_eci.dot(x.velocity_eci_m_s.normalized()) * dt_s;
+  }
+  if (e.shadow_fraction < 1.0) totals_.firing_not_full_sun_s += dt_s;
+  if (vat_ && cone_sn_firing_ > 0.0) {
+    bool outside = false;
+    bool far_outside = false;
+    for (std::size_t f = 0; f < vat_->faces(); ++f) {
+      if (vat_->last_step_pulses(f) == 0) continue;
+      const std::optional<double> sn = sensors_.faraday_cup_true_sn(x, e, f);
+      if (!sn) continue;
+      outside = outside || *sn < cone_sn_firing_;
+      far_outside = far_outside || *sn < 1.0;
+    }
+    if (outside) totals_.firing_outside_cone_s += dt_s;
+    if (far_outside) totals_.firing_far_outside_cone_s += dt_s;
+  }
 }
 
 std::size_t Plant::bus_garbage_frames() const {

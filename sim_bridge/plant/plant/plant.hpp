@@ -53,6 +53,25 @@ struct PlantRecord {
   Eigen::Vector3d torque_body_n_m = Eigen::Vector3d::Zero();
 };
 
+//! What the run has done so far, summed over its steps from the truth (not from anything
+//! fsw reports): the campaign runner's pass criteria are checks over these and the truth.
+//! Each step's contribution is taken at its start t_k with the output over [t_k, t_k+1).
+struct RunTotals {
+  double firing_time_s = 0.0;             //!< [s] steps in which any thruster produced thrust
+  double impulse_n_s = 0.0;               //!< [N s] integral of |F_thrust| dt
+  double impulse_along_track_n_s = 0.0;   //!< [N s] integral of F_thrust . v_hat (inertial v); < 0 brakes
+  double propellant_used_kg = 0.0;        //!< [kg] integral of the actuators' mass flow
+  double drag_impulse_n_s = 0.0;          //!< [N s] integral of |F_drag| dt
+  double abs_omega_change_rad_s = 0.0;    //!< [rad/s] sum of |omega_k+1 - omega_k| (integral of |omega dot| dt)
+  //! Cube-de-ALPS: firing time of a face whose cup's noiseless SN was below SN_firing
+  //! (outside the thrusting cone; noise on the cup lets the criterion fire at its edge),
+  //! and below 1 (the cup's true signal under its own noise: far outside the cone).
+  double firing_outside_cone_s = 0.0;
+  double firing_far_outside_cone_s = 0.0;
+  //! Firing time while the array was not in full sun (sigma < 1): POGSat's gate.
+  double firing_not_full_sun_s = 0.0;
+};
+
 //! Counts for the run's final summary.
 struct PlantCounters {
   std::uint64_t dups_rejected_unknown_pixel = 0;
@@ -111,11 +130,15 @@ class Plant {
   const ActuatorOutput& last_actuator_output() const { return last_output_; }
   const SensorSuite& sensors() const { return sensors_; }
   const PlantCounters& counters() const { return counters_; }
+  const RunTotals& totals() const { return totals_; }
+  //! SN_firing that defines the truth's thrusting cone (the mission's faraday_cup.sn_firing).
+  double cone_sn_firing() const { return cone_sn_firing_; }
   //! Malformed frames the node puts on the bus at t_k (sum of active bus_garbage faults).
   std::size_t bus_garbage_frames() const;
 
  private:
   void apply_actuator_faults();
+  void add_to_totals(const ActuatorOutput& out, double dt_s);
 
   Scenario scenario_;
   Propagator propagator_;
@@ -129,6 +152,8 @@ class Plant {
   std::uint64_t step_ = 0;
   ActuatorOutput last_output_;
   PlantCounters counters_;
+  RunTotals totals_;
+  double cone_sn_firing_ = 0.0;
 };
 
 //! The plant's dynamics configuration for a scenario: the mission file's, with the

@@ -229,4 +229,13 @@ double SensorSuite::solar_array_power_w(const TruthState& truth,
   return solar_array_ ? solar_array_->model().generated_power_w(truth, env) : 0.0;
 }
 
+std::optional<double> SensorSuite::faraday_cup_true_sn(const TruthState& truth,
+                                                      const EnvironmentSample& env,
+                                                      std::size_t face) const {
+  if (!faraday_cup_) return std::nullopt;
+  const FaradayCupSensor& cup = faraday_cup_->model();
+  if (face >= cup.config().faces || !(cup.config().noise_current_a > 0.0)) return std::nullopt;
+  return cup.true_current_a(truth, env, face) / cup.config().noise_current_a;
+}
+
 }  // namespace pixelrig::plant
