@@ -1,0 +1,76 @@
+# Cube-de-ALPS, 1-F: HUMSAT-D tumbling at 30 deg/s at 617 km, copper, SN_firing 5 (physics.md
+# section 1), flown by fsw over CAN: the ground arms the thruster at t = 2 s; fsw fires a
+# quadrant whenever its Faraday cup's SN reaches SN_firing and picks the quadrant that
+# de-spins. The paper's result: below 6 deg/s (here after about 31 h) and kept there.
+# Keys: config/scenarios/README.md (plant) and hil/campaign/README.md (campaign, criteria).
+name: cubedealps_1f
+description: >-
+  Cube-de-ALPS 1-F (copper, SN_firing 5): HUMSAT-D tumbling at 30 deg/s at 617 km, de-spun and
+  braked by the vacuum-arc grid under fsw's Faraday-cup criterion and quadrant selector.
+mission: cubedealps
+mission_overrides:
+  thruster.layout: 1F
+  thruster.fuel: copper
+  faraday_cup.sn_firing: 5.0
+epoch_utc: "2014-12-01T00:00:00Z"     # §1 start epoch
+duration_s: 144000.0                  # 40 h: de-spin (about 31 h) and 9 h kept there
+step_s: 0.1                           # fsw's 10 Hz control cycle
+seed: 20141201
+stop_altitude_km: 150.0
+initial_orbit:
+  altitude_km: 617.0                  # §1
+  inclination_deg: 97.8               # §1 Sun-synchronous
+initial_attitude:
+  q_ib_wxyz: [1.0, 0.0, 0.0, 0.0]
+  rate_deg_s: 30.0                    # §1 tumbling scenario
+  rate_axis_body: [0.3, 0.8, 0.52]    # *assumed*: a tumble off the principal axes
+loop:
+  cage: false
+output:
+  interval_s: 1.0
+faults: []
+campaign:
+  telecommands:                       # the ground's pass: thrusting mode, then the two-step arm
+    - {at_s: 2.0, command: set-mode, argument: VatDeorbit}
+    - {at_s: 2.0, command: arm}
+    - {at_s: 2.0, command: fire-enable}
+  short:                              # CI: 20 min of simulated flight
+    duration_s: 1200.0
+    criteria:
+      despun: skip
+      firing_fraction: {rel_tolerance: 0.6}
+      along_track_impulse: {rel_tolerance: 0.6}
+criteria:
+  - name: despun
+    check: rate_below                 # §1: de-spun below 6 deg/s, kept there
+    threshold_deg_s: 6.0
+    by_s: 129600.0                    # 36 h
+  - name: despinning
+    check: rate_drop                  # the quadrant selector spins it down, never up
+    min_drop_deg_s: 0.05
+    window_s: 120.0
+  - name: no_firing_far_outside_cone
+    check: total_at_most              # never fires while the cup's true signal is below its noise
+    column: firing_far_outside_cone_s
+    max: 0.0
+    unit: s
+  - name: firing_at_cone_edge
+    # Firing just outside the cone, by design: the VatCommand dead-man (fsw parameter
+    # vat_command_duration_s, 0.3 s) and one cycle of latency keep a quadrant firing up to
+    # ~0.4 s (12 deg at 30 deg/s) after the cup has left the cone, of passes ~1.3 s long
+    # at 617 km (alpha ~ 32 deg); cup noise (SN 5 +- 1) adds both ways. Expected ~0.25.
+    check: fraction_at_most
+    column: firing_outside_cone_s
+    of: firing_time_s
+    max: 0.35
+  - name: firing_fraction
+    check: firing_fraction_vs_averaged   # tau_t = (1 - cos alpha)/2 at 617 km
+    rel_tolerance: 0.35
+  - name: along_track_impulse
+    check: along_track_impulse_vs_averaged   # T_eff = T0 (1 - cos^2 alpha)/4
+    rel_tolerance: 0.35
+  - name: stays_in_vat_deorbit
+    check: mode_reached
+    mode: VatDeorbit
+    after_s: 0.0
+    within_s: 10.0

@@ -1,0 +1,85 @@
+# Cube-de-ALPS under faults, flown by fsw over CAN: a burst of garbage frames, a dead pixel,
+# a gyro that drops out, a Faraday cup that freezes. What is designed (firmware/fsw/README.md):
+# garbage is counted and ignored (the mode holds); a dead pixel only thins its quadrant
+# (firing goes on); a failed gyro or cup sends vat_deorbit to safe, which disarms, and
+# nothing fires until the ground re-arms. The criteria check each of these.
+name: cubedealps_fault_response
+description: >-
+  Cube-de-ALPS 1-F with faults: garbage frames on the bus, a dead thruster pixel, a gyro
+  dropout and a frozen Faraday cup; fsw counts and ignores, degrades, or goes safe as designed.
+mission: cubedealps
+epoch_utc: "2014-12-01T00:00:00Z"
+duration_s: 240.0
+step_s: 0.1
+seed: 7
+initial_orbit: {altitude_km: 617.0, inclination_deg: 97.8}
+initial_attitude:
+  q_ib_wxyz: [1.0, 0.0, 0.0, 0.0]
+  rate_deg_s: 30.0
+  rate_axis_body: [0.3, 0.8, 0.52]
+loop:
+  cage: false
+output:
+  interval_s: 0.5
+faults:
+  - {type: pixel_failure, target: vat_grid, face: 0, pixel: random, start_s: 0.0}
+  - {type: bus_garbage, target: bus, start_s: 20.0, duration_s: 2.0, frames_per_step: 20}
+  - {type: sensor_dropout, target: gyro, start_s: 60.0, duration_s: 20.0}
+  # Frozen ("stuck high" when it froze in the cone): the same reading and counter again.
+  - {type: sensor_stuck, target: faraday_cup, start_s: 150.0, duration_s: 30.0}
+campaign:
+  telecommands:
+    - {at_s: 2.0, command: set-mode, argument: VatDeorbit}
+    - {at_s: 2.0, command: arm}
+    - {at_s: 2.0, command: fire-enable}
+    - {at_s: 100.0, command: set-mode, argument: VatDeorbit}   # the ground re-arms after the gyro is back
+    - {at_s: 100.0, command: arm}
+    - {at_s: 100.0, command: fire-enable}
+  short: {duration_s: 240.0}          # the whole scenario is short
+criteria:
+  - name: garbage_counted
+    check: telemetry_at_least         # fsw counted the garbage (unknown identifiers)
+    signal: HkCounters.unknown_id
+    min: 100
+  - name: garbage_ignored
+    check: mode_reached               # ... and kept flying through it
+    mode: VatDeorbit
+    after_s: 15.0
+    within_s: 2.0
+    until_s: 59.0
+  - name: dead_pixel_degrades_only
+    check: total_at_least             # firing went on with the dead pixel (2-59 s in the cone)
+    column: firing_time_s
+    min: 1.0
+    unit: s
+  - name: gyro_dropout_goes_safe
+    check: mode_reached               # gyro max_age (config/fsw/fsw.yaml) + a cycle
+    mode: Safe
+    after_s: 60.0
+    within_s: 3.0
+  - name: nothing_fires_while_safe_after_gyro
+    check: no_firing_after_mode
+    mode: Safe
+    after_s: 60.0
+    until_s: 100.0
+    grace_s: 0.5
+  - name: rearmed_after_gyro
+    check: mode_reached
+    mode: VatDeorbit
+    after_s: 100.0
+    within_s: 10.0
+  - name: frozen_cup_goes_safe
+    check: mode_reached               # the cup's counter stops: stale -> unhealthy -> safe
+    mode: Safe
+    after_s: 150.0
+    within_s: 3.0
+  - name: nothing_fires_on_a_frozen_cup
+    check: no_firing_after_mode
+    mode: Safe
+    after_s: 150.0
+    grace_s: 0.5
+  - name: no_firing_far_outside_cone
+    check: total_at_most
+    column: firing_far_outside_cone_s
+    max: 0.0
+    unit: s

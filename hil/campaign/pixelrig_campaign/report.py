@@ -1,0 +1,142 @@
+"""The report of one run: its folder, summary.json and report.html.
+
+  RUN/
+    scenario.yaml, mission.yaml   what was flown (the scenario as run, the mission with overrides)
+    store/                        the ground store (ground_recorder, over the ground link)
+    truth.bag                     rosbag of /plant/state (and /cage/status with the cage)
+    truth.csv                     the plant's time series with the run totals (sim_bridge)
+    bus.log                       candump -L log of every frame on the bus
+    clock.csv                     wall time -> simulated time (StepTick)
+    plant_summary.json            sim_bridge's final summary
+    summary.json                  each criterion: measured, expected, pass/fail; the run's facts
+    report.html                   plots and the criteria table (self-contained)
+    logs/                         every process's output
+"""
+import base64
+import html
+import io
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+DEG = np.pi / 180.0
+
+
+class RunFolder:
+    def __init__(self, path):
+        self.path = Path(path)
+        self.path.mkdir(parents=True, exist_ok=True)
+
+    store = property(lambda self: self.path / "store")
+    truth_bag = property(lambda self: self.path / "truth.bag")
+    truth_csv = property(lambda self: self.path / "truth.csv")
+    bus_log = property(lambda self: self.path / "bus.log")
+    clock = property(lambda self: self.path / "clock.csv")
+    plant_summary = property(lambda self: self.path / "plant_summary.json")
+    summary = property(lambda self: self.path / "summary.json")
+    html = property(lambda self: self.path / "report.html")
+
+
+def write_summary(run, facts, verdicts):
+    doc = dict(facts)
+    doc["criteria"] = [v.as_dict() for v in verdicts]
+    doc["passed"] = all(v.passed for v in verdicts) and facts.get("rig_ok", True)
+    run.summary.write_text(json.dumps(doc, indent=2) + "\n")
+    return doc
+
+
+def _png(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return base64.b64encode(buf.getvalue()).decode()
+
+
+def _plots(ctx):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    tr = ctx.truth
+    t_h = tr["time_s"] / 3600.0
+    unit = "h" if tr["time_s"][-1] > 7200 else "s"
+    tx = t_h if unit == "h" else tr["time_s"]
+    out = []
+
+    def panel(title, ylabel, series, log=False):
+        fig, ax = plt.subplots(figsize=(7.5, 2.6))
+        for x, y, label in series:
+            ax.plot(x, y, label=label, lw=1)
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel(f"simulated time [{unit}]")
+        ax.set_ylabel(ylabel)
+        if log:
+            ax.set_yscale("log")
+        ax.grid(alpha=0.3)
+        if len(series) > 1:
+            ax.legend(fontsize=8)
+        out.append((title, _png(fig)))
+
+    panel("Altitude (truth)", "km", [(tx, tr["altitude_m"] / 1e3, "altitude")])
+    w = np.vstack([tr[f"omega_body_{a}_rad_s"] for a in "xyz"]) / DEG
+    panel("Angular rate (truth)", "deg/s", [(tx, w[i], f"omega_{a}") for i, a in enumerate("xyz")]
+          + [(tx, np.linalg.norm(w, axis=0), "|omega|")])
+    if "gyro_rate_x_rad_s" in tr:
+        pass
+    panel("Firing (truth): time fired so far", "s", [(tx, tr["firing_time_s"], "firing time")]
+          + ([(tx, tr["firing_outside_cone_s"], "outside the cone")] if tr["firing_outside_cone_s"].any() else [])
+          + ([(tx, tr["firing_not_full_sun_s"], "not in full sun")] if tr["firing_not_full_sun_s"].any() else []))
+    panel("Power (truth)", "W", [(tx, tr["solar_array_power_w"], "solar array"),
+                                  (tx, tr["shadow_fraction"] * max(1.0, tr["solar_array_power_w"].max()),
+                                   "sigma (scaled)")])
+    panel("Propellant (truth)", "kg", [(tx, tr["propellant_remaining_kg"], "remaining")])
+    hp = ctx.telemetry.get("HkPropulsion")
+    if hp and hp.t_s:
+        tt = np.asarray(hp.t_s) / (3600.0 if unit == "h" else 1.0)
+        panel("Propellant as fsw reports it (HkPropulsion, ground store)", "%", [(tt, hp.array("fuel_pct"), "fuel")])
+    t_m, modes = ctx.modes()
+    if t_m.size:
+        from .monitor import MODE_NAMES
+        fig, ax = plt.subplots(figsize=(7.5, 2.2))
+        ax.step(t_m / (3600.0 if unit == "h" else 1.0), modes, where="post")
+        ax.set_yticks(sorted(set(int(m) for m in modes)))
+        ax.set_yticklabels([MODE_NAMES.get(int(m), str(m)) for m in sorted(set(int(m) for m in modes))])
+        ax.set_title("fsw mode (HkMode, ground store)", fontsize=10)
+        ax.set_xlabel(f"simulated time [{unit}]")
+        ax.grid(alpha=0.3)
+        out.append(("fsw mode", _png(fig)))
+    if ctx.cage is not None and len(ctx.cage["time_s"]):
+        e = np.vstack([ctx.cage[f"error_{a}_t"] for a in "xyz"]) * 1e9
+        ct = ctx.cage["time_s"] / (3600.0 if unit == "h" else 1.0)
+        panel("Helmholtz cage tracking error (/cage/status)", "nT",
+              [(ct, e[i], f"error_{a}") for i, a in enumerate("xyz")])
+    return out
+
+
+def write_html(run, ctx, doc):
+    rows = []
+    for v in doc["criteria"]:
+        m = v["measured"]
+        ms = "-" if m is None else (f"{m:.4g}" if isinstance(m, float) else str(m))
+        rows.append(f"<tr class='{'pass' if v['passed'] else 'fail'}'><td>{html.escape(v['name'])}</td>"
+                    f"<td>{ms} {html.escape(v['unit'])}</td><td>{html.escape(v['expected'])}</td>"
+                    f"<td>{'PASS' if v['passed'] else 'FAIL'}</td><td>{html.escape(v['detail'])}</td></tr>")
+    plots = "".join(f"<figure><img src='data:image/png;base64,{b}' alt='{html.escape(t)}'>"
+                    f"<figcaption>{html.escape(t)}</figcaption></figure>" for t, b in _plots(ctx))
+    facts = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>"
+                    for k, v in doc.items() if k not in ("criteria",) and not isinstance(v, (dict, list)))
+    verdict = "PASSED" if doc["passed"] else "FAILED"
+    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>{html.escape(doc['scenario'])}: {verdict}</title>
+<style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto}} table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left;font-size:13px}} tr.pass td:nth-child(4){{color:#080;font-weight:bold}}
+tr.fail td:nth-child(4){{color:#c00;font-weight:bold}} figure{{margin:1em 0}} h1 span.PASSED{{color:#080}} h1 span.FAILED{{color:#c00}}</style>
+</head><body><h1>{html.escape(doc['scenario'])}: <span class="{verdict}">{verdict}</span></h1>
+<p>{html.escape(doc.get('description', ''))}</p>
+<h2>Criteria</h2><table><tr><th>criterion</th><th>measured</th><th>expected</th><th>result</th><th>detail</th></tr>{''.join(rows)}</table>
+<h2>Plots</h2>{plots}
+<h2>Run</h2><table>{facts}</table>
+<p>Files: store/ (ground store), truth.bag (rosbag), truth.csv, bus.log (candump), summary.json, logs/.
+Written {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}.</p></body></html>"""
+    run.html.write_text(page)

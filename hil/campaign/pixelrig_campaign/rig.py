@@ -1,0 +1,246 @@
+"""The rig of one run: every process of the HIL loop as a watched child, started in order and
+stopped in reverse, each with its own log file in the run folder.
+
+  rosmaster (127.0.0.1:port) -> rosbag record (truth) -> candump (bus log) -> ground_link ->
+  ground_recorder (the ground store) -> fsw -> cage_node (if in the loop) -> sim_bridge
+
+sim_bridge is the master of time (stepped) and the last to start: it waits for its
+/plant/state subscribers (rosbag, cage_node) and for fsw's first StepAck. The run ends when
+sim_bridge exits; any other process that exits before is a failure of the run.
+"""
+import os
+import signal
+import socket
+import subprocess
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[3]
+SYSTEM_PYTHON = "/usr/bin/python3"   # Debian's, with rospy/rosbag (ROS 1 is Debian's)
+
+
+class RigError(RuntimeError):
+    """A process of the rig failed; the message names it and carries the end of its log."""
+
+
+def build_dir():
+    """The optimised build (the rig runs at the loop's speed); PIXELRIG_RIG_BUILD_DIR overrides."""
+    env = os.environ.get("PIXELRIG_RIG_BUILD_DIR")
+    return Path(env) if env else ROOT / "build" / "release"
+
+
+def programs(build=None):
+    b = Path(build or build_dir())
+    p = {
+        "fsw": b / "firmware" / "fsw" / "app" / "fsw",
+        "sim_bridge": b / "sim_bridge" / "node" / "sim_bridge",
+        "cage_node": b / "hil" / "cage" / "node" / "cage_node",
+        "ground_link": b / "ground" / "ground_link",
+        "ground_recorder": b / "ground" / "ground_recorder",
+        "ground_dds_pipe": b / "ground" / "ground_dds_pipe",
+        "plant_lifetime": b / "sim_bridge" / "plant" / "lifetime" / "plant_lifetime",
+    }
+    missing = [str(v) for v in p.values() if not v.exists()]
+    if missing:
+        raise RigError(f"not built: {', '.join(missing)} (./pixelrig build release)")
+    return p
+
+
+def tail(path, lines=40):
+    try:
+        text = Path(path).read_text(errors="replace").splitlines()
+    except OSError:
+        return "(no log)"
+    return "\n".join(text[-lines:])
+
+
+class Child:
+    def __init__(self, name, argv, log_path, env, cwd, stdout_path=None):
+        self.name = name
+        self.argv = [str(a) for a in argv]
+        self.log_path = Path(log_path)
+        self.log = open(self.log_path, "wb")
+        out = open(stdout_path, "wb") if stdout_path else self.log
+        self._out = out
+        # Own process group: a Ctrl-C on the terminal reaches the runner only, which then
+        # stops each child in order (the recorder and rosbag must close their files).
+        self.proc = subprocess.Popen(self.argv, stdout=out, stderr=self.log, env=env, cwd=cwd,
+                                     start_new_session=True)
+
+    def poll(self):
+        return self.proc.poll()
+
+    def stop(self, sig=signal.SIGINT, timeout=15.0):
+        if self.proc.poll() is None:
+            try:
+                os.killpg(self.proc.pid, sig)
+            except ProcessLookupError:
+                pass
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                try:
+                    os.killpg(self.proc.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                self.proc.wait(5)
+        # Children of the child (rosbag's recorder, roslaunch-style helpers) go with it.
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+        for f in {self.log, self._out}:
+            f.close()
+        return self.proc.returncode
+
+    def failure(self, what):
+        return RigError(f"{self.name} {what} (exit status {self.proc.returncode}); "
+                        f"last lines of {self.log_path}:\n{tail(self.log_path)}")
+
+
+def wait_port(port, child, timeout_s):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=1).close()
+            return
+        except OSError:
+            if child.poll() is not None:
+                raise child.failure("exited while starting")
+            time.sleep(0.2)
+    raise RigError(f"{child.name} did not open 127.0.0.1:{port} within {timeout_s:g} s")
+
+
+def wait_log(child, text, timeout_s):
+    """Until text appears in the child's log (a ready line)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if text in Path(child.log_path).read_text(errors="replace"):
+            return
+        if child.poll() is not None:
+            raise child.failure(f"exited before '{text}'")
+        time.sleep(0.1)
+    raise RigError(f"{child.name} did not say '{text}' within {timeout_s:g} s; last lines:\n{tail(child.log_path)}")
+
+
+class Rig:
+    """Starts, watches and stops the processes of one run (see the module's text)."""
+
+    def __init__(self, run, interface, ros_port, dds_domain, clock="stepped", build=None,
+                 step_timeout_s=20.0, startup_timeout_s=180.0):
+        self.run = run                     # pixelrig_campaign.report.RunFolder
+        self.interface = interface
+        self.ros_port = ros_port
+        self.dds_domain = dds_domain
+        self.clock = clock
+        self.prog = programs(build)
+        self.step_timeout_s = step_timeout_s
+        self.startup_timeout_s = startup_timeout_s
+        self.children = []
+        self.sim_bridge = None
+        # The recordings (ground store, rosbag, bus log) are written where they are fast and
+        # safe: on the VM route the repository is a 9p share of the host, slow to write at the
+        # loop's rate, and it lacks the shared memory (mmap of the -shm file) that SQLite's WAL
+        # needs. There they go to the guest's own disk and finish() moves them into the run
+        # folder once their writers have closed them.
+        if os.environ.get("PIXELRIG_BUS_ROUTE_USED") == "vm":
+            import tempfile
+            self.scratch = Path(tempfile.mkdtemp(prefix="pixelrig-run-", dir="/tmp"))
+        else:
+            self.scratch = None
+        base = self.scratch or run.path
+        self.store_path = base / "store"
+        self.bag_path = run.truth_bag     # small (1 Hz): written in place
+        self.bus_log_path = base / "bus.log"
+        logs = run.path / "logs"
+        logs.mkdir(parents=True, exist_ok=True)
+        self.logs = logs
+        env = dict(os.environ)
+        env.pop("ROS_HOSTNAME", None)
+        env.update(ROS_IP="127.0.0.1", ROS_HOSTNAME="127.0.0.1", ROS_MASTER_URI=f"http://127.0.0.1:{ros_port}",
+                   ROS_HOME=str(run.path / "ros"), ROS_LOG_DIR=str(run.path / "ros" / "log"),
+                   PIXELRIG_DDS_DOMAIN=str(dds_domain),
+                   PIXELRIG_DDS_PROFILE=str(ROOT / "config" / "ground" / "fastdds_loopback.xml"))
+        # Debian's python runs rosbag: no venv on its path.
+        env.pop("PYTHONHOME", None)
+        env.pop("VIRTUAL_ENV", None)
+        env["PYTHONPATH"] = ""
+        self.env = env
+
+    def _start(self, name, argv, stdout_path=None):
+        c = Child(name, argv, self.logs / f"{name}.log", self.env, self.run.path, stdout_path)
+        self.children.append(c)
+        return c
+
+    def start(self, scenario_path, mission_path, mission, cage, cage_step_s, calibration):
+        run = self.run
+        master = self._start("rosmaster", [SYSTEM_PYTHON, "/usr/bin/rosmaster", "--core", "-p", self.ros_port, "-w", "3"])
+        wait_port(self.ros_port, master, 120)
+        # /plant/truth is /plant/state every output.interval_s: a 40-hour run's bag stays small.
+        topics = ["/plant/truth"] + (["/cage/status"] if cage else [])
+        # rosbag's C++ recorder itself (not the Python wrapper, whose exit on SIGINT would
+        # leave the bag .active): SIGINT closes the bag.
+        self._start("rosbag", ["/usr/lib/rosbag/record", "--quiet", "--min-space", "50M",
+                                  "-O", self.bag_path] + topics)
+        self._start("candump", ["candump", "-L", self.interface], stdout_path=self.bus_log_path)
+        dds = ["--domain", self.dds_domain]
+        self._start("ground_link", [self.prog["ground_link"], "--can", self.interface] + dds)
+        self._start("ground_recorder", [self.prog["ground_recorder"], "--store", self.store_path, "--dds"] + dds)
+        (run.path / "fsw").mkdir(exist_ok=True)
+        fsw = self._start("fsw", [self.prog["fsw"], "--mission", mission, "--config", mission_path,
+                                  "--fsw-config", ROOT / "config" / "fsw" / "fsw.yaml",
+                                  "--params-file", run.path / "fsw" / "parameters.bin",
+                                  "--key-file", ROOT / "config" / "fsw" / "development.key",
+                                  "--interface", self.interface, "--clock", self.clock])
+        wait_log(fsw, "fsw: ready", 60)
+        subscribers = 0
+        if cage:
+            subscribers += 1
+            node = self._start("cage_node", [self.prog["cage_node"], f"_time_mode:={self.clock}", "_backend:=model",
+                                             f"_config:={ROOT / 'config' / 'cage' / 'cage.yaml'}",
+                                             f"_calibration:={calibration}", f"_can_interface:={self.interface}",
+                                             f"_plant_step_s:={cage_step_s}"])
+            del node
+        self.sim_bridge = self._start("sim_bridge", [
+            self.prog["sim_bridge"], f"_scenario:={scenario_path}", f"_can_interface:={self.interface}",
+            f"_mode:={'stepped' if self.clock == 'stepped' else 'realtime'}",
+            f"_step_timeout_s:={self.step_timeout_s}", f"_startup_timeout_s:={self.startup_timeout_s}",
+            f"_wait_for_subscribers:={subscribers}", "_wait_for_truth_subscribers:=1", f"_truth_csv:={run.truth_csv}",
+            f"_summary_file:={run.plant_summary}"])
+
+    def check(self):
+        """None while running; sim_bridge's exit status once it has finished. Raises RigError
+        if sim_bridge failed or any other process ended first."""
+        for c in self.children:
+            if c is self.sim_bridge:
+                continue
+            if c.poll() is not None:
+                raise c.failure("exited during the run")
+        rc = self.sim_bridge.poll()
+        if rc is None:
+            return None
+        if rc != 0:
+            raise self.sim_bridge.failure("failed")
+        return rc
+
+    def stop(self):
+        """Stops everything, newest first; returns {name: exit status}."""
+        out = {}
+        for c in reversed(self.children):
+            out[c.name] = c.stop()
+        self.children = []
+        return out
+
+    def finish(self):
+        """After stop(): the recordings in the run folder (see __init__)."""
+        if self.scratch is None:
+            return
+        import shutil
+        for src, dst in ((self.store_path, self.run.store), (self.bus_log_path, self.run.bus_log)):
+            if src.is_dir():
+                shutil.copytree(src, dst, dirs_exist_ok=True)
+            elif src.exists():
+                shutil.copyfile(src, dst)
+        shutil.rmtree(self.scratch, ignore_errors=True)
+        self.scratch = None
+        self.store_path, self.bus_log_path = self.run.store, self.run.bus_log

@@ -1,0 +1,141 @@
+"""One run of a scenario on the rig: bring up, fly, stop, judge, report."""
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+from . import criteria as criteria_mod
+from . import records, report, scenario as scenario_mod
+from .monitor import BusMonitor, Commander
+from .rig import ROOT, Rig, RigError, programs
+
+KEY_FILE = ROOT / "config" / "fsw" / "development.key"
+
+
+class Interrupted(Exception):
+    pass
+
+
+def _progress_line(sc, mon, wall_s, done=False):
+    t = mon.sim_time_s if mon.step >= 0 else 0.0
+    speed = t / wall_s if wall_s > 0 else 0.0
+    pct = 100.0 * t / sc.duration_s
+    eta = (sc.duration_s - t) / speed if speed > 0 else float("nan")
+    arm = " armed" if mon.armed else ""
+    fire = "+fire-enabled" if mon.fire_enabled else ""
+    eta_text = f", about {eta / 60:.1f} min to go" if speed > 0 and not done else ""
+    return (f"campaign: {sc.name}: t = {t:.0f} of {sc.duration_s:.0f} s ({pct:.0f} %), "
+            f"{speed:.1f}x real time, {mon.step + 1} steps, mode {mon.mode}{arm}{fire}{eta_text}")
+
+
+def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, interface="vcan0", ros_port=11311,
+            dds_domain=None, clock="stepped", progress=True, build=None):
+    """Runs one realisation; returns its summary (also in out_dir/summary.json)."""
+    sc = scenario_mod.load(scenario_name, short=short, seed=seed, duration_s=duration_s)
+    run = report.RunFolder(Path(out_dir).resolve())
+    mission_path, scenario_path = scenario_mod.write_run_files(sc, run.path)
+    mission = scenario_mod.mission_config(sc)
+    prog = programs(build)
+    if dds_domain is None:
+        dds_domain = 40 + (os.getpid() % 150)
+    facts = {"scenario": sc.name, "description": sc.description, "mission": sc.mission, "seed": sc.seed,
+             "short": short, "duration_s": sc.duration_s, "step_s": sc.step_s, "clock": clock,
+             "cage_in_loop": sc.cage, "interface": interface, "bus_kernel": os.uname().release,
+             "bus_route": os.environ.get("PIXELRIG_BUS_ROUTE_USED", "native"), "run_folder": str(run.path)}
+    rig = Rig(run, interface, ros_port, dds_domain, clock=clock, build=build)
+    mon = None
+    commander = None
+    interrupted = []
+    old = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+
+    def on_signal(signum, _frame):
+        interrupted.append(signum)
+        raise Interrupted()
+
+    if threading_main():
+        for s in old:
+            signal.signal(s, on_signal)
+    wall0 = time.monotonic()
+    rig_error = None
+    try:
+        calibration = run.path / "cage_calibration.yaml"
+        rig.start(scenario_path, mission_path, sc.mission, sc.cage, sc.step_s, calibration)
+        mon = BusMonitor(interface)
+        commander = Commander(sc.telecommands, KEY_FILE, dds_domain)
+        commander.check(0.0)
+        wall0 = time.monotonic()
+        next_line = wall0 + (2.0 if sys.stderr.isatty() else 10.0)
+        while True:
+            rc = rig.check()
+            for spec, seq in commander.due(mon.sim_time_s):
+                if progress:
+                    print(f"campaign: {sc.name}: telecommand {seq}: {spec.describe()} (at t = {mon.sim_time_s:.1f} s)",
+                          file=sys.stderr)
+            if rc is not None:
+                break
+            now = time.monotonic()
+            if progress and now >= next_line:
+                print(_progress_line(sc, mon, now - wall0), file=sys.stderr, flush=True)
+                next_line = now + (2.0 if sys.stderr.isatty() else 10.0)
+            time.sleep(0.05)
+    except Interrupted:
+        rig_error = "interrupted (Ctrl-C): every process stopped, what was recorded is kept"
+    except (RigError, OSError) as e:
+        rig_error = str(e)
+    except Exception as e:  # a telecommand refused by the ground segment, a DDS pipe that failed
+        rig_error = f"{type(e).__name__}: {e}"
+    finally:
+        wall = time.monotonic() - wall0
+        if commander:
+            commander.close()
+        if mon:
+            mon.close()
+            mon.write_clock(run.clock)
+        statuses = rig.stop()
+        if threading_main():
+            for s, h in old.items():
+                signal.signal(s, h)
+    facts["wall_s"] = round(wall, 2)
+    facts["exit_statuses"] = statuses
+    facts["telecommands_sent"] = [f"{seq}: {spec.describe()} -> {mon.acks.get(seq, 'no TcAck seen') if mon else '-'}"
+                                  for spec, seq, _ in (commander.sent if commander else [])]
+    facts["rig_ok"] = rig_error is None
+    if rig_error:
+        facts["rig_error"] = rig_error
+    verdicts = []
+    try:
+        plant_summary = records.load_json(run.plant_summary)
+        facts["steps"] = plant_summary.get("steps")
+        facts["sim_time_s"] = plant_summary.get("sim_time_s")
+        if facts["steps"] and wall > 0:
+            facts["steps_per_s"] = round(facts["steps"] / wall, 1)
+            facts["speed_vs_real_time"] = round(float(facts["sim_time_s"]) / wall, 2)
+        truth = records.load_truth(run.truth_csv)
+        telemetry, damage = records.load_telemetry(rig.store_path, run.clock)
+        if damage:
+            facts["store_damage"] = damage
+        cage = records.load_cage(rig.bag_path) if sc.cage else None
+        ctx = criteria_mod.Context(truth, telemetry, plant_summary, mission, sc, run.path, prog, cage)
+        verdicts = criteria_mod.judge(ctx, sc.criteria)
+        doc = report.write_summary(run, facts, verdicts)
+        report.write_html(run, ctx, doc)
+    except (records.RecordError, criteria_mod.CriterionError) as e:
+        facts["judge_error"] = str(e)
+        facts["rig_ok"] = False
+        doc = report.write_summary(run, facts, verdicts)
+    finally_error = None
+    try:
+        rig.finish()
+    except OSError as e:
+        finally_error = f"the recordings could not be moved into {run.path}: {e}; they are in {rig.scratch}"
+        facts["store_error"] = finally_error
+        report.write_summary(run, facts, verdicts)
+    if interrupted:
+        raise KeyboardInterrupt
+    return doc
+
+
+def threading_main():
+    import threading
+    return threading.current_thread() is threading.main_thread()

@@ -1,0 +1,124 @@
+"""Scenario loading and the criteria, without a bus: each check on a made-up truth where the
+answer is known, so that a wrong check fails here."""
+import math
+
+import numpy as np
+import pytest
+
+from pixelrig_campaign import criteria, scenario
+from pixelrig_campaign.records import Series, load_truth, RecordError
+
+
+def ctx_with(truth, modes=None, summary=None):
+    tel = {}
+    if modes is not None:
+        tel["HkMode"] = Series(t_s=[t for t, _ in modes], values={"mode": [m for _, m in modes]})
+    return criteria.Context(truth, tel, summary or {}, {}, None, ".", {})
+
+
+def spin_down(n=101, start=30.0, end=4.0):
+    t = np.linspace(0, 1000, n)
+    rate = np.linspace(start, end, n) * math.pi / 180
+    z = np.zeros(n)
+    return {"time_s": t, "omega_body_x_rad_s": rate, "omega_body_y_rad_s": z, "omega_body_z_rad_s": z,
+            "firing_time_s": np.linspace(0, 50, n)}
+
+
+def test_every_shipped_scenario_loads_full_and_short():
+    names = scenario.shipped()
+    assert {"cubedealps_1f", "cubedealps_2f", "cubedealps_fault_response", "pogsat_detumble",
+            "pogsat_orbit_lowering"} <= set(names)
+    for name in names:
+        full, short = scenario.load(name), scenario.load(name, short=True)
+        assert short.duration_s <= full.duration_s
+        for c in full.criteria:
+            assert c["check"] in criteria.CHECKS, (name, c)
+
+
+def test_overrides_reach_the_mission_file(tmp_path):
+    sc = scenario.load("cubedealps_2f")
+    mission_path, scenario_path = scenario.write_run_files(sc, tmp_path)
+    import yaml
+    assert yaml.safe_load(mission_path.read_text())["thruster"]["layout"] == "2F"
+    plant = yaml.safe_load(scenario_path.read_text())
+    assert "criteria" not in plant and "campaign" not in plant and plant["mission_file"] == "mission.yaml"
+
+
+def test_a_bad_override_names_the_path(tmp_path):
+    sc = scenario.load("cubedealps_1f")
+    sc.mission_overrides = {"thruster.no_such_key": 1}
+    with pytest.raises(scenario.ScenarioError, match="thruster.no_such_key"):
+        scenario.write_run_files(sc, tmp_path)
+
+
+def test_unknown_scenario_lists_the_shipped_ones():
+    with pytest.raises(scenario.ScenarioError, match="cubedealps_1f"):
+        scenario.load("no_such_scenario")
+
+
+def test_rate_below_finds_the_time_it_stays_below():
+    ctx = ctx_with(spin_down())
+    measured, _, _, ok, detail = criteria.rate_below(ctx, {"name": "x", "threshold_deg_s": 6.0, "by_s": 1000})
+    assert ok and measured < 6.0
+    # 30 -> 4 deg/s linearly crosses 6 at 923 s; the first 10-s sample below is 930 s
+    assert "t = 930 s" in detail
+    _, _, _, ok, _ = criteria.rate_below(ctx, {"name": "x", "threshold_deg_s": 6.0, "by_s": 900})
+    assert not ok
+
+
+def test_rate_below_fails_a_rate_that_comes_back():
+    tr = spin_down()
+    tr["omega_body_x_rad_s"][-1] = 10 * math.pi / 180
+    _, _, _, ok, _ = criteria.rate_below(ctx_with(tr), {"name": "x", "threshold_deg_s": 6.0})
+    assert not ok
+
+
+def test_rate_drop_sign():
+    assert criteria.rate_drop(ctx_with(spin_down()), {"name": "x", "min_drop_deg_s": 20})[3]
+    assert not criteria.rate_drop(ctx_with(spin_down(start=4, end=30)), {"name": "x", "min_drop_deg_s": 0.1})[3]
+
+
+def test_mode_reached_and_no_firing_after_it():
+    tr = spin_down()
+    modes = [(0.0, 3), (100.0, 3), (500.0, 1), (600.0, 1)]     # VatDeorbit, then Safe at 500 s
+    c = {"name": "x", "mode": "Safe", "after_s": 400.0, "within_s": 150.0}
+    delay = criteria.mode_reached(ctx_with(tr, modes), c)
+    assert delay[3] and delay[0] == pytest.approx(100.0)
+    assert not criteria.mode_reached(ctx_with(tr, modes), dict(c, within_s=50.0))[3]
+    # firing_time grows all along in spin_down(): after Safe that is a failure
+    assert not criteria.no_firing_after_mode(ctx_with(tr, modes), {"name": "x", "mode": "Safe", "after_s": 400})[3]
+    tr["firing_time_s"] = np.minimum(tr["firing_time_s"], 10.0)  # stopped at t = 200 s
+    assert criteria.no_firing_after_mode(ctx_with(tr, modes), {"name": "x", "mode": "Safe", "after_s": 400})[3]
+
+
+def test_propellant_vs_burn_uses_anode_and_cathode_flows():
+    mission = {"actuators": {"hall_thruster": {"thrust_mn": 7.0, "specific_impulse_s": 1000.0,
+                                               "standard_gravity_m_s2": 9.80665, "cathode_flow_kg_s": 1e-7}}}
+    burn = 1000.0
+    used = burn * (7e-3 / (9.80665 * 1000.0) + 1e-7)
+    tr = {"time_s": np.array([0.0, 2000.0]), "firing_time_s": np.array([0.0, burn]),
+          "propellant_used_kg": np.array([0.0, used])}
+    ctx = criteria.Context(tr, {}, {}, mission, None, ".", {})
+    assert criteria.propellant_vs_burn(ctx, {"name": "x", "rel_tolerance": 1e-6})[3]
+    tr["propellant_used_kg"] = np.array([0.0, used * 1.02])
+    assert not criteria.propellant_vs_burn(ctx, {"name": "x", "rel_tolerance": 0.01})[3]
+
+
+def test_unknown_check_is_an_error_naming_it():
+    with pytest.raises(criteria.CriterionError, match="no_such_check"):
+        criteria.judge(ctx_with(spin_down()), [{"name": "a", "check": "no_such_check"}])
+
+
+def test_truncated_truth_is_an_error_naming_the_file(tmp_path):
+    p = tmp_path / "truth.csv"
+    p.write_text("# c\n# c\ntime_s,a\n0,1\n1,2,3\n")
+    with pytest.raises(RecordError, match="truth.csv"):
+        load_truth(p)
+
+
+def test_interval95_of_known_samples():
+    from pixelrig_campaign.pool import interval95
+    mean, half = interval95([1.0, 2.0, 3.0])
+    assert mean == pytest.approx(2.0)
+    assert half == pytest.approx(4.303 * 1.0 / math.sqrt(3))   # s = 1, t(0.975, 2) = 4.303
+    assert math.isnan(interval95([5.0])[1])

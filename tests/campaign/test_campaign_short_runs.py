@@ -1,0 +1,38 @@
+"""CI's HIL campaign: the short version of every shipped scenario on the whole rig (rosmaster,
+sim_bridge, cage_node where the scenario has it, fsw, ground link and recorder, candump,
+rosbag) over vcan0, judged against its criteria. Fails if any criterion fails or the rig
+does; prints each verdict. Needs vcan0 and the release build: run under bus/vcan-run."""
+import json
+
+import pytest
+
+from pixelrig_campaign import scenario
+from pixelrig_campaign.cli import print_verdict
+from pixelrig_campaign.run import run_one
+
+pytestmark = pytest.mark.vcan
+
+SHIPPED = sorted(scenario.shipped())
+
+
+def test_every_kind_of_shipped_scenario_is_here():
+    missions = {scenario.load(name).mission for name in SHIPPED}
+    assert missions >= {"cubedealps", "pogsat"}, SHIPPED
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_short_run_meets_every_criterion(name, tmp_path, capsys):
+    doc = run_one(name, tmp_path / name, short=True, progress=False)
+    with capsys.disabled():
+        print()
+        print_verdict(doc)
+    assert doc["rig_ok"], doc.get("rig_error") or doc.get("judge_error")
+    assert doc["criteria"], "a shipped scenario without criteria judges nothing"
+    failed = [f"{v['name']}: {v['measured']} (expected {v['expected']}) {v['detail']}"
+              for v in doc["criteria"] if not v["passed"]]
+    assert not failed, failed
+    # The report folder holds what the issue asks for.
+    for part in ("store", "truth.bag", "bus.log", "summary.json", "report.html", "truth.csv"):
+        assert (tmp_path / name / part).exists(), part
+    assert json.loads((tmp_path / name / "summary.json").read_text())["passed"] is True
+    assert (tmp_path / name / "bus.log").stat().st_size > 0
