@@ -1,8 +1,11 @@
 # POGSat phase 1: orbit lowering with the Hall thruster (physics.md section 3), which may
 # fire only while the array is in full sun. Deployed already calm: fsw leaves detumble after
 # its 60 s confirmation, the ground arms, and hall_gating starts a burn when the array
-# enters full sun and halts it before the shadow. Starts in the Earth's shadow (beta ~ 0 at
-# the equinox) about 8 deg of anomaly (130 s) before its exit, so the gate is tested at once.
+# enters full sun and halts it before the predicted exit. The gate learns the sunlit arc's
+# length on the first arc it sees whole (hall_gating.sun.fire_without_exit_prediction is
+# false: a threshold alone fires into every penumbra), so the first burn starts at the
+# second entry: starting in the shadow (beta ~ 0 at the equinox) 130 s before its exit,
+# that is t = 130 + 3530 (arc) + 2150 (shadow) + 30 (confirmation) ~ 5840 s.
 name: pogsat_orbit_lowering
 description: >-
   POGSat phase 1: Hall-thruster orbit lowering from 500 km, gated to full sun; the burn
@@ -29,8 +32,8 @@ campaign:
   telecommands:
     - {at_s: 2.0, command: arm}
     - {at_s: 2.0, command: fire-enable}
-  short:                              # CI: the shadow's exit and the first burn
-    duration_s: 1200.0
+  short:                              # CI: the learning arc, the shadow, the first burn
+    duration_s: 6600.0
 criteria:
   - name: lowering_mode
     check: mode_reached
@@ -41,10 +44,16 @@ criteria:
     check: truth_min_at_most          # the run went into the shadow: the gate was tested
     column: shadow_fraction
     max: 0.5
+  - name: learning_arc_not_fired
+    check: no_firing_after_mode       # nothing fires before the gate knows the arc's length
+    mode: OrbitLowering
+    after_s: 0.0
+    until_s: 5700.0
+    grace_s: 0.0
   - name: burned
     check: total_at_least
     column: firing_time_s
-    min: 100.0
+    min: 300.0
     unit: s
   - name: never_fires_outside_full_sun
     check: total_at_most              # §3 gating, against the truth's sigma

@@ -321,6 +321,80 @@ def semi_major_axis_change_vs_burn(ctx, c):
         f"dv thrust {dv_thrust:.3f} m/s, drag {dv_drag:.4f} m/s; error {err * 100:+.1f} %"
 
 
+def _rotation_matrices(q):
+    """Body -> ECI rotation matrices of unit quaternions q (4 x N, scalar first)."""
+    w, x, y, z = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def nadir_attitude_error_deg(truth):
+    """Angle between the body and HexSat's Nadir attitude (firmware/algorithms/hexsat_attitude:
+    body x along track, z to zenith, y along the orbit normal), from the truth's r, v, q."""
+    r = np.vstack([truth[f"position_eci_{a}_m"] for a in "xyz"])
+    v = np.vstack([truth[f"velocity_eci_{a}_m_s"] for a in "xyz"])
+    q = np.vstack([truth[f"q_ib_{c}"] for c in "wxyz"])
+    z = r / np.linalg.norm(r, axis=0)
+    x = v - (v * z).sum(axis=0) * z
+    x /= np.linalg.norm(x, axis=0)
+    y = np.cross(z.T, x.T).T
+    rb = _rotation_matrices(q)                       # 3 x 3 x N
+    # trace(R_ref^T R_body) = sum over the columns of the reference's axes . the body's
+    tr = (x * rb[:, 0, :]).sum(axis=0) + (y * rb[:, 1, :]).sum(axis=0) + (z * rb[:, 2, :]).sum(axis=0)
+    return np.degrees(np.arccos(np.clip((tr - 1) / 2, -1, 1)))
+
+
+def nadir_pointing_error(ctx, c):
+    """The 95th percentile (and the largest) of the attitude error against the Nadir
+    attitude over the window, at most max_deg."""
+    m = _window(ctx, c)
+    err = nadir_attitude_error_deg(ctx.truth)[m]
+    mx = _p(c, "max_deg")
+    p95 = float(np.percentile(err, 95))
+    return p95, f"p95 <= {mx:g}", "deg", p95 <= mx, \
+        f"attitude error against Nadir over [{ctx.t[m][0]:.0f}, {ctx.t[m][-1]:.0f}] s: median {np.median(err):.2f}, " \
+        f"p95 {p95:.2f}, max {err.max():.2f} deg"
+
+
+def drag_compensated(ctx, c):
+    """The thrust's impulse along the velocity against the drag's impulse over the window
+    (the DuPS compensating the drag): ratio within [min, max]."""
+    m = _window(ctx, c)
+    along = ctx.column("impulse_along_track_n_s")[m]
+    drag = ctx.column("drag_impulse_n_s")[m]
+    d = float(drag[-1] - drag[0])
+    ratio = float(along[-1] - along[0]) / d if d > 0 else math.nan
+    lo, hi = _p(c, "min"), _p(c, "max")
+    return ratio, f"[{lo:g}, {hi:g}]", "", lo <= ratio <= hi, \
+        f"along-track thrust impulse {along[-1] - along[0]:.4g} N s against drag {d:.4g} N s"
+
+
+def dups_energy_vs_equations(ctx, c):
+    """DuPS energy used (propellant / mdot_f per watt) against E_drag + E_op of physics.md
+    Eqs. 33-35: (1/T_p) integral D dt + (I_xx / (T_p s)) integral |omega dot| dt, each from
+    the truth over the window, within rel_tolerance; both per orbit in the detail."""
+    sc = ctx.mission["spacecraft"]
+    tp = float(_resolve(ctx.mission, sc["thrust_to_power_n_w"]))
+    mdot = float(_resolve(ctx.mission, sc["mass_flow_per_power_kg_s_w"]))
+    s = float(_resolve(ctx.mission, sc["side_length_m"]))
+    t_plate = float(_resolve(ctx.mission, sc["thickness_m"]))
+    rho = float(_resolve(ctx.mission, sc["plate_density_kg_m3"]))
+    ixx = math.sqrt(3) / 8 * s ** 2 * t_plate * rho * (2.5 * s ** 2 + t_plate ** 2)
+    m = _window(ctx, c)
+    span = lambda col: float(ctx.column(col)[m][-1] - ctx.column(col)[m][0])  # noqa: E731
+    used = span("propellant_used_kg") / mdot
+    e_drag = span("drag_impulse_n_s") / tp
+    e_op = ixx / (tp * s) * span("abs_omega_change_rad_s")
+    pred = e_drag + e_op
+    tol = _p(c, "rel_tolerance")
+    err = used / pred - 1.0 if pred > 0 else math.inf
+    per_orbit = ctx.scenario.orbit_period_s / (ctx.t[m][-1] - ctx.t[m][0]) if ctx.scenario else 1.0
+    return used, f"{pred:.4g} J +- {tol * 100:g} %", "J", abs(err) <= tol, \
+        f"per orbit: used {used * per_orbit:.0f} J, E_drag {e_drag * per_orbit:.0f} J + E_op {e_op * per_orbit:.0f} J; " \
+        f"error {err * 100:+.1f} %"
+
+
 def _resolve(mission, value):
     """A mission value may be the dotted path of another field."""
     if isinstance(value, str):
@@ -334,7 +408,8 @@ def _resolve(mission, value):
 CHECKS = {f.__name__: f for f in (rate_below, rate_drop, total_at_most, total_at_least, truth_min_at_most, fraction_at_most,
                                    firing_fraction_vs_averaged, along_track_impulse_vs_averaged, mode_reached,
                                    no_firing_after_mode, telemetry_at_least, plant_counter_at_least,
-                                   propellant_vs_burn, altitude_band, semi_major_axis_change_vs_burn)}
+                                   propellant_vs_burn, altitude_band, semi_major_axis_change_vs_burn,
+                                   nadir_pointing_error, drag_compensated, dups_energy_vs_equations)}
 
 
 def judge(ctx, criteria):
