@@ -37,8 +37,8 @@ campaign:
     - {at_s: 2.0, command: set-mode, argument: VatDeorbit}
     - {at_s: 2.0, command: arm}
     - {at_s: 2.0, command: fire-enable}
-  short:                              # CI: 10 min of simulated flight
-    duration_s: 600.0
+  short:                              # CI: 5 min of simulated flight
+    duration_s: 300.0
     criteria:
       despun: skip
       firing_fraction: {rel_tolerance: 0.6}

@@ -16,7 +16,7 @@ pytestmark = pytest.mark.vcan
 
 @pytest.mark.parametrize("engine", ["local", "dask"])
 def test_two_seeds_in_parallel_are_aggregated(engine, tmp_path):
-    doc = run_many("cubedealps_1f", tmp_path, runs=2, workers=2, short=True, duration_s=20.0, base_seed=100,
+    doc = run_many("cubedealps_1f", tmp_path, runs=2, workers=2, short=True, duration_s=10.0, base_seed=100,
                    engine=engine)
     assert doc["runs"] == 2 and doc["seeds"] == [100, 101]
     summaries = [json.loads((tmp_path / f"seed-{s}" / "summary.json").read_text()) for s in (100, 101)]

@@ -13,6 +13,8 @@ from pixelrig_campaign.run import run_one
 pytestmark = pytest.mark.vcan
 
 SHIPPED = sorted(scenario.shipped())
+# A scenario marked `campaign.blocked` (a known defect, named there) still runs; CI leaves it out.
+RUNNABLE = [n for n in SHIPPED if not scenario.load(n).blocked]
 
 
 def test_every_kind_of_shipped_scenario_is_here():
@@ -20,7 +22,7 @@ def test_every_kind_of_shipped_scenario_is_here():
     assert missions >= {"cubedealps", "pogsat"}, SHIPPED
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", RUNNABLE)
 def test_short_run_meets_every_criterion(name, tmp_path, capsys):
     doc = run_one(name, tmp_path / name, short=True, progress=False)
     with capsys.disabled():

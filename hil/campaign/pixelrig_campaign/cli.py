@@ -41,6 +41,8 @@ def cmd_list(_args):
         print(f"{name:28s} {sc.mission:11s} {sc.duration_s / 3600:7.2f} h (short {short.duration_s:6.0f} s)  "
               f"cage {'in ' if sc.cage else 'out'}  {len(sc.criteria)} criteria  "
               f"{sc.description.splitlines()[0] if sc.description else ''}")
+        if sc.blocked:
+            print(f"{'':28s} BLOCKED (CI leaves it out): {sc.blocked}")
     return 0
 
 
@@ -76,6 +78,8 @@ def cmd_run(args, argv):
         print(f"campaign: {e}", file=sys.stderr)
         return 2
     print_verdict(doc)
+    if sc.blocked:
+        print(f"campaign: {sc.name} is marked blocked: {sc.blocked}", file=sys.stderr)
     print(f"campaign: report: {out / 'report.html'}  (summary: {out / 'summary.json'})")
     return 0 if doc["passed"] else 1
 

@@ -8,6 +8,7 @@ Campaign keys (the plant ignores them; the runner strips them from the run's cop
     telecommands: [{at_s, command, argument?, parameter?, value?}]   sent through the ground link
     cage_calibration: optional calibration file for cage_node (else cage_node calibrates)
     short: {duration_s, criteria: {name: {key: value}}}   --short: CI's version of the run
+    blocked: why the scenario cannot pass yet (a known defect); it still runs, CI leaves it out
   criteria: [{name, check, ...}]            pass criteria (pixelrig_campaign/criteria.py)
 """
 import copy
@@ -57,6 +58,7 @@ class CampaignScenario:
     criteria: list = field(default_factory=list)
     mission_overrides: dict = field(default_factory=dict)
     description: str = ""
+    blocked: str = ""
 
     @property
     def orbit_period_s(self):
@@ -171,7 +173,8 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
                             duration_s=duration, step_s=step_s, seed=int(data.get("seed", 1)),
                             cage=bool((data.get("loop") or {}).get("cage", False)),
                             telecommands=sorted(tcs, key=lambda t: t.at_s), criteria=criteria,
-                            mission_overrides=overrides, description=str(data.get("description", "")).strip())
+                            mission_overrides=overrides, description=str(data.get("description", "")).strip(),
+                            blocked=str(campaign.get("blocked") or "").strip())
 
 
 def mission_config(scenario):
