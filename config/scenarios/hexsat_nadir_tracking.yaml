@@ -37,11 +37,14 @@ campaign:
     - {at_s: 2.0, command: fire-enable}
     - {at_s: 16110.0, command: set-mode, argument: GroundTracking}   # after three orbits
   blocked: >-
-    fsw's HexSat pointing diverges on the rig: released in the Nadir attitude (error 0.8 deg
-    at 60 s), it spins up as soon as NadirPointing starts firing (|omega_x| 0.3 deg/s after
-    9 s, 1.6 deg/s after 60 s; attitude error 70 deg at 120 s) -- a sign or frame mismatch
-    between fsw's attitude determination, controller or pixel map and the plant, not yet
-    found. The criteria below are what it must meet once fixed.
+    Drag compensation falls short on the rig: fsw's along-track thrust is 18 % of the plant's
+    drag (short run: 0.045 of 0.244 N s), so the DuPS energy is 27 % of Eqs. 33-35. fsw's
+    on-board drag model (fsw.drag: exponential density 6e-11 kg/m^3 at 250 km, C_D 2.2 on the
+    edge's area) leaves out the facesheets' free-molecular shear at grazing incidence (Eq. 18's
+    A1 C_D1(0), about 3.6 times the edge's term at s = 0.8 m) and the epoch's solar activity
+    (the plant's Jacchia-77 near the 2025 maximum). Nadir pointing itself holds (p95 0.42 deg).
+    The fix belongs in fsw's drag estimate (Sentman on both facesheets, density from F10.7),
+    not in a tuned coefficient here.
   short:
     duration_s: 600.0
     criteria:

@@ -43,6 +43,8 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
              "short": short, "duration_s": sc.duration_s, "step_s": sc.step_s, "clock": clock,
              "cage_in_loop": sc.cage, "interface": interface, "bus_kernel": os.uname().release,
              "bus_route": os.environ.get("PIXELRIG_BUS_ROUTE_USED", "native"), "run_folder": str(run.path)}
+    if sc.faults_left_out:
+        facts["faults_left_out"] = sc.faults_left_out
     rig = Rig(run, interface, ros_port, dds_domain, clock=clock, build=build)
     mon = None
     commander = None

@@ -59,6 +59,7 @@ class CampaignScenario:
     mission_overrides: dict = field(default_factory=dict)
     description: str = ""
     blocked: str = ""
+    faults_left_out: list = field(default_factory=list)
 
     @property
     def orbit_period_s(self):
@@ -153,6 +154,12 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
         raise ScenarioError(f"{where}: step_s and duration_s must be > 0")
     # A whole number of steps (the plant's rule), rounded down for --duration.
     data["duration_s"] = duration = round(int(duration / step_s + 1e-9) * step_s, 9)
+    # A run cut short (--short, --duration) leaves out the faults it ends before (the plant
+    # refuses a fault that starts after the end); they are named in the run's facts.
+    faults = data.get("faults") or []
+    data["faults"] = [f for f in faults if not isinstance(f, dict) or float(f.get("start_s", 0.0)) < duration]
+    left_out = [f"{f.get('type')} on {f.get('target')} at {f.get('start_s')} s" for f in faults
+                if isinstance(f, dict) and f not in data["faults"]]
     tcs = []
     for i, t in enumerate(campaign.get("telecommands") or []):
         if not isinstance(t, dict) or "at_s" not in t or "command" not in t:
@@ -174,7 +181,7 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
                             cage=bool((data.get("loop") or {}).get("cage", False)),
                             telecommands=sorted(tcs, key=lambda t: t.at_s), criteria=criteria,
                             mission_overrides=overrides, description=str(data.get("description", "")).strip(),
-                            blocked=str(campaign.get("blocked") or "").strip())
+                            blocked=str(campaign.get("blocked") or "").strip(), faults_left_out=left_out)
 
 
 def mission_config(scenario):
@@ -202,9 +209,15 @@ def write_run_files(scenario, folder):
     Returns (mission_path, scenario_path)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    mission = mission_config(scenario)
+    # The scenario's epoch is the plant's t = 0; fsw must count from the same instant (its
+    # navigation reads orbit.epoch_utc: Earth rotation, Sun, IGRF). A mission epoch left
+    # behind would put fsw's Earth and Sun months away from the plant's.
+    if scenario.data.get("epoch_utc"):
+        mission.setdefault("orbit", {})["epoch_utc"] = str(scenario.data["epoch_utc"])
     mission_path = folder / "mission.yaml"
     mission_path.write_text(f"# config/missions/{scenario.mission}.yaml with the overrides of "
-                            f"{scenario.path.name}\n" + yaml.safe_dump(mission_config(scenario), sort_keys=False))
+                            f"{scenario.path.name}\n" + yaml.safe_dump(mission, sort_keys=False))
     plant = {k: v for k, v in scenario.data.items() if k not in ("campaign", "criteria", "mission_overrides",
                                                                    "description")}
     plant["mission_file"] = os.path.relpath(mission_path, folder)

@@ -44,6 +44,14 @@ def test_overrides_reach_the_mission_file(tmp_path):
     assert "criteria" not in plant and "campaign" not in plant and plant["mission_file"] == "mission.yaml"
 
 
+def test_fsw_and_the_plant_share_the_scenario_epoch(tmp_path):
+    import yaml
+    sc = scenario.load("hexsat_nadir_tracking")
+    mission_path, _ = scenario.write_run_files(sc, tmp_path)
+    assert yaml.safe_load(mission_path.read_text())["orbit"]["epoch_utc"] == sc.data["epoch_utc"]
+    assert sc.data["epoch_utc"] != yaml.safe_load((scenario.MISSION_DIR / "hexsat.yaml").read_text())["orbit"]["epoch_utc"]
+
+
 def test_a_bad_override_names_the_path(tmp_path):
     sc = scenario.load("cubedealps_1f")
     sc.mission_overrides = {"thruster.no_such_key": 1}
@@ -122,3 +130,9 @@ def test_interval95_of_known_samples():
     assert mean == pytest.approx(2.0)
     assert half == pytest.approx(4.303 * 1.0 / math.sqrt(3))   # s = 1, t(0.975, 2) = 4.303
     assert math.isnan(interval95([5.0])[1])
+
+
+def test_a_cut_run_leaves_out_the_faults_after_its_end():
+    sc = scenario.load("cubedealps_fault_response", duration_s=70.0)
+    assert [f["target"] for f in sc.data["faults"]] == ["vat_grid", "bus", "gyro"]
+    assert sc.faults_left_out == ["sensor_stuck on faraday_cup at 150.0 s"]
