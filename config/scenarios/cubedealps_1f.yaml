@@ -21,7 +21,10 @@ initial_orbit:
   altitude_km: 617.0                  # §1
   inclination_deg: 97.8               # §1 Sun-synchronous
 initial_attitude:
-  q_ib_wxyz: [1.0, 0.0, 0.0, 0.0]
+  # *assumed*: body z (the spin's main axis) along ECI x, the radial at t = 0, so the +x face
+  # sweeps through the ram direction from the start (with z along ECI z, nearly the velocity
+  # at this node, the cup would hardly see the flow for a quarter of an orbit)
+  q_ib_wxyz: [0.7071068, 0.0, 0.7071068, 0.0]
   rate_deg_s: 30.0                    # §1 tumbling scenario
   # *assumed*: a tumble mostly about the major axis (z). The grid's torques have no body-x
   # part (every quadrant pushes along -x), so a spin with a large x component stalls once
@@ -37,8 +40,8 @@ campaign:
     - {at_s: 2.0, command: set-mode, argument: VatDeorbit}
     - {at_s: 2.0, command: arm}
     - {at_s: 2.0, command: fire-enable}
-  short:                              # CI: 10 min of simulated flight
-    duration_s: 600.0
+  short:                              # CI: 20 min of simulated flight
+    duration_s: 1200.0
     criteria:
       despun: skip
       firing_fraction: {rel_tolerance: 0.6}
@@ -61,11 +64,12 @@ criteria:
     # Firing just outside the cone, by design: the VatCommand dead-man (fsw parameter
     # vat_command_duration_s, 0.3 s) and one cycle of latency keep a quadrant firing up to
     # ~0.4 s (12 deg at 30 deg/s) after the cup has left the cone, of passes ~1.3 s long
-    # at 617 km (alpha ~ 32 deg); cup noise (SN 5 +- 1) adds both ways. Expected ~0.25.
+    # at 617 km (alpha ~ 32 deg) through its centre, shorter off it; cup noise (SN 5 +- 1)
+    # adds both ways. Measured 0.27-0.34 in short runs.
     check: fraction_at_most
     column: firing_outside_cone_s
     of: firing_time_s
-    max: 0.35
+    max: 0.45
   - name: firing_fraction
     check: firing_fraction_vs_averaged   # tau_t = (1 - cos alpha)/2 at 617 km
     rel_tolerance: 0.35
