@@ -10,6 +10,8 @@ set(PIXELRIG_ALGORITHM_MODULES
   pixel_scheduler
   hexsat_attitude
   bdot
+  free_molecular_drag
+  harris_priester
 )
 foreach(module IN LISTS PIXELRIG_ALGORITHM_MODULES)
   # Transitional guard while the modules are written in parallel; removed once all exist.

@@ -4,19 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pixelrig::plant::forces {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kBoltzmann = 1.380649e-23;  // [J/K]
-}  // namespace
+#include "free_molecular_drag.hpp"
 
-double sentman_drag_coefficient(double gamma, double s, double reemission) {
-  const double p = std::exp(-gamma * gamma * s * s) / s;
-  const double q = 1.0 + 1.0 / (2.0 * s * s);
-  const double z = 1.0 + std::erf(gamma * s);
-  return p / std::sqrt(kPi) + gamma * q * z +
-         0.5 * gamma * reemission * (gamma * std::sqrt(kPi) * z + p);
-}
+namespace pixelrig::plant::forces {
 
 Wrench aerodynamic_wrench(const spacecraft_geometry::SpacecraftGeometry& g,
                           const Eigen::Vector3d& v, const Flow& flow,
@@ -27,13 +17,11 @@ Wrench aerodynamic_wrench(const spacecraft_geometry::SpacecraftGeometry& g,
   const double speed = std::sqrt(speed2);
   const Eigen::Vector3d v_hat = v / speed;
   const double q = 0.5 * flow.density_kg_m3 * speed2;  // dynamic pressure
-  double s = 0.0, reemission = 0.0;
-  if (config.model == DragModel::kSentman) {
-    const double rs = kBoltzmann / flow.mean_molecular_mass_kg;
-    s = speed / std::sqrt(2.0 * rs * flow.temperature_k);
-    reemission = std::sqrt(
-        0.5 * (1.0 + config.accommodation * (4.0 * rs * config.wall_temperature_k / speed2 - 1.0)));
-  }
+  const free_molecular_drag::FlowParameters fm =
+      config.model == DragModel::kSentman
+          ? free_molecular_drag::flow_parameters(speed, flow.temperature_k, flow.mean_molecular_mass_kg,
+                                                 config.wall_temperature_k, config.accommodation)
+          : free_molecular_drag::FlowParameters{0.0, 0.0};
   for (const auto& f : g.facets) {
     const double gamma = f.normal_body.dot(v_hat);
     double cd_area = 0.0;
@@ -41,7 +29,7 @@ Wrench aerodynamic_wrench(const spacecraft_geometry::SpacecraftGeometry& g,
       if (gamma <= 0.0) continue;
       cd_area = f.surface.drag_coefficient * f.area_m2 * gamma;
     } else {
-      cd_area = f.area_m2 * sentman_drag_coefficient(gamma, s, reemission);
+      cd_area = f.area_m2 * free_molecular_drag::sentman_drag_coefficient(gamma, fm.speed_ratio, fm.reemission_ratio);
     }
     const Eigen::Vector3d force = -q * cd_area * v_hat;
     w.force_n += force;

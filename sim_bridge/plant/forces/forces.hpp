@@ -12,6 +12,8 @@
 //      P = exp(-gamma^2 S^2)/S, Q = 1 + 1/(2 S^2), Z = 1 + erf(gamma S),
 //      S = |v| / sqrt(2 k T / m), v_re/v_inc = sqrt(1/2 (1 + alpha (4 k T_w /(m v^2) - 1)))
 //    Only the drag (along -v_hat) is applied: the lift of inclined facets is neglected.
+//    C_D and S come from firmware/algorithms/free_molecular_drag, which fsw's on-board
+//    estimate uses too (with its own atmosphere).
 //  Torque: sum c_i x F_i.
 // Solar radiation pressure, per lit facet (cos t_i = n_i . s_hat > 0, s_hat to the Sun),
 // pressure p = sigma * p_1AU (1 AU / d)^2 (Montenbruck & Gill 2000 Eq. 3.75):
@@ -45,8 +47,6 @@ struct Flow {
   double mean_molecular_mass_kg = 2.66e-26;  //!< [kg] (sentman)
 };
 
-//! Sentman's C_D of one plate side at incidence cosine gamma (reference area = the plate).
-double sentman_drag_coefficient(double gamma, double speed_ratio, double reemission_ratio);
 
 //! Drag wrench for the body-frame velocity relative to the air.
 Wrench aerodynamic_wrench(const spacecraft_geometry::SpacecraftGeometry& geometry,

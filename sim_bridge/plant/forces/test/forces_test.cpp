@@ -1,5 +1,6 @@
 // forces: drag and SRP per facet against the textbook flat-plate results
-// (Montenbruck & Gill 2000 Eqs. 3.75 and 3.97), and Sentman's C_D in its limits.
+// (Montenbruck & Gill 2000 Eqs. 3.75 and 3.97) (Sentman's C_D is tested in
+// firmware/algorithms/free_molecular_drag).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,17 +40,6 @@ TEST(Forces, DragTorqueFromAnOffsetCentreOfMass) {
   // the CoM, so tau = r x F = (0, 0, -r_y F_x).
   EXPECT_NEAR(w.torque_n_m.z(), 0.01 * w.force_n.x(), 1e-22);
   EXPECT_LT(w.torque_n_m.z(), 0.0);
-}
-
-TEST(Forces, SentmanLimits) {
-  // Normal incidence, hypersonic, no re-emission: all incoming momentum absorbed, C_D -> 2
-  // (P -> 0, Q -> 1, Z -> 2).
-  EXPECT_NEAR(forces::sentman_drag_coefficient(1.0, 1e3, 0.0), 2.0, 1e-5);
-  // Grazing hypersonic flow: nearly nothing.
-  EXPECT_LT(forces::sentman_drag_coefficient(0.0, 20.0, 0.07), 0.03);
-  // Re-emission adds gamma^2 sqrt(pi) Z/2 * ratio: at gamma = 1, Z = 2.
-  EXPECT_NEAR(forces::sentman_drag_coefficient(1.0, 1e3, 0.1) - forces::sentman_drag_coefficient(1.0, 1e3, 0.0),
-              0.1 * std::sqrt(M_PI), 1e-4);
 }
 
 TEST(Forces, SolarRadiationOnAbsorbingAndSpecularFaces) {
