@@ -191,13 +191,20 @@ fsw:
     min_vector_angle_deg: 10.0   # *assumed*: sun and field closer than this: no TRIAD fix
     max_unaided_s: 3000.0        # *assumed*: > the longest eclipse at 250 km (~36 min)
   drag:
-    # On-board drag estimate the DuPS compensates: D = 1/2 rho(h) v^2 C_D A(attitude),
-    # rho = rho_ref exp(-(h - h_ref) / H). Coarser than the plant's model (physics.md Eq. 18);
-    # the drag_compensation_scale parameter trims it in flight.
-    drag_coefficient: 2.2                 # *assumed*: flat plate, free-molecular, typical
-    density_reference_kg_m3: 6.0e-11      # *assumed*: 250 km, moderate solar activity
-    density_reference_altitude_km: 250.0
-    density_scale_height_km: 45.0         # *assumed*
+    # On-board drag estimate the DuPS compensates (fsw/dups_pointing): Sentman on all eight
+    # sides of the plate at the estimated attitude (physics.md Eq. 18) in a Harris-Priester
+    # atmosphere (Montenbruck & Gill Table 3.8, mean solar activity); the
+    # drag_compensation_scale parameter trims it in flight. At 250 km the plant's Jacchia-77
+    # (F10.7 150, ap 15) gives 6.3e-11..9.1e-11 kg/m^3 night to day, Harris-Priester
+    # 5.7e-11..9.3e-11 (atmosphere_table; harris_priester's tests).
+    temperature_k: 1000.0                 # *assumed*: J77 at 250 km gives 920..1100 K (F10.7 150)
+    mean_molecular_mass_amu: 19.5         # *assumed*: J77 at 250 km gives 19.2..20.0
+    wall_temperature_k: 300.0             # §2 Sentman T_w, *assumed* (as the plant)
+    accommodation_coefficient: 1.0        # §2 full accommodation, *assumed* (as the plant)
+    bulge_exponent: 4.0                   # Harris-Priester n: 2 low inclination .. 6 polar; 51.6 deg
+    # No battery: in eclipse the DuPS cannot fire, the impulse it owes is repaid in sunlight.
+    catch_up_time_s: 1800.0               # *assumed*: a third of an orbit
+    max_demand_ratio: 3.0                 # *assumed*: at most 3 D (the eclipse is ~0.4 of the orbit)
   ground_tracking:
     # Active ground tracking (physics.md section 2): the AGT reference while the nearest
     # target is within the tracking window (hexsat_attitude.tracking_half_window_deg) plus

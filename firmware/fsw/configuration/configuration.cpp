@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bdot_config.hpp"
+#include "free_molecular_drag.hpp"
 #include "faraday_cup_config.hpp"
 #include "geomagnetic_config.hpp"
 #include "hall_gating_config.hpp"
@@ -244,10 +245,14 @@ void load_dups(const std::string& file, const YAML::Node& mission, const YAML::N
   d->field = module_config(geomagnetic_path, [&] { return navigation::load_geomagnetic_model(geomagnetic_path); });
 
   const YAML::Node drag = r.node(fsw, "fsw", "drag");
-  d->drag_coefficient = r.number(drag, "fsw.drag", "drag_coefficient", 0.0, 10.0);
-  d->density_reference_kg_m3 = r.number(drag, "fsw.drag", "density_reference_kg_m3", 0.0, 1e-3);
-  d->density_reference_altitude_m = 1e3 * r.number(drag, "fsw.drag", "density_reference_altitude_km", 100, 2000);
-  d->density_scale_height_m = 1e3 * r.number(drag, "fsw.drag", "density_scale_height_km", 1, 1000);
+  d->drag.temperature_k = r.number(drag, "fsw.drag", "temperature_k", 100.0, 3000.0);
+  d->drag.mean_molecular_mass_kg =
+      free_molecular_drag::kAtomicMassKg * r.number(drag, "fsw.drag", "mean_molecular_mass_amu", 1.0, 50.0);
+  d->drag.wall_temperature_k = r.number(drag, "fsw.drag", "wall_temperature_k", 1.0, 1000.0);
+  d->drag.accommodation = r.number(drag, "fsw.drag", "accommodation_coefficient", 0.0, 1.0);
+  d->drag.bulge_exponent = r.number(drag, "fsw.drag", "bulge_exponent", 2.0, 6.0);
+  d->drag.catch_up_time_s = r.number(drag, "fsw.drag", "catch_up_time_s", 1.0, 1e5);
+  d->drag.max_demand_ratio = r.number(drag, "fsw.drag", "max_demand_ratio", 1.0, 10.0);
 
   const YAML::Node gt = r.node(fsw, "fsw", "ground_tracking");
   d->agt_margin_rad = kDeg * r.number(gt, "fsw.ground_tracking", "margin_deg", 0.0, 30.0);

@@ -1,10 +1,13 @@
 // dups_pointing: navigation -> reference -> controller + drag -> scheduler -> DupsFireCommand.
 #include "dups_pointing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "free_molecular_drag.hpp"
+#include "harris_priester.hpp"
 #include "pixelrig_messages.hpp"
 
 namespace pixelrig::fsw {
@@ -118,19 +121,26 @@ void DupsPointingController::point(const CycleContext& ctx) noexcept {
   const Eigen::Vector3d omega_e(0.0, 0.0, navigation::kEarthRotationRadS);
   const Eigen::Vector3d v_rel_i = orbit_.velocity_eci_m_s() - omega_e.cross(orbit_.position_eci_m());
   const double speed = v_rel_i.norm();
-  const Eigen::Vector3d v_hat_b = attitude_.q_ib().conjugate() * (v_rel_i / speed);
+  const Eigen::Vector3d v_rel_b = attitude_.q_ib().conjugate() * v_rel_i;
+  const Eigen::Vector3d v_hat_b = v_rel_b / speed;
+  const OnboardDragConfig& dc = config_.drag;
   const double h_m = navigation::geodetic_altitude_m(c_ei * orbit_.position_eci_m());
-  const double rho = config_.density_reference_kg_m3 *
-                     std::exp(-(h_m - config_.density_reference_altitude_m) / config_.density_scale_height_m);
-  const double side = config_.scheduler.spacecraft.side_length_m, t = config_.scheduler.spacecraft.thickness_m;
-  const double face_area = pixel_scheduler::hexagon_area_m2(side), edge_area = 2.0 * side * t;
-  const double cz = std::abs(v_hat_b.z());
-  const double area = face_area * cz + edge_area * std::sqrt(std::max(0.0, 1.0 - cz * cz));
-  const double drag_n = 0.5 * rho * speed * speed * config_.drag_coefficient * area;
-  force_n_ = parameters_.value(p_drag_scale_) * drag_n * v_hat_b;
+  const Eigen::Vector3d sun_i =
+      navigation::sun_direction_eci(days_utc + config_.tt_minus_utc_s / navigation::kSecondsPerDay);
+  const double rho = harris_priester::density_kg_m3(h_m, orbit_.position_eci_m().normalized(), sun_i, dc.bulge_exponent);
+  const free_molecular_drag::FlowParameters flow = free_molecular_drag::flow_parameters(
+      speed, dc.temperature_k, dc.mean_molecular_mass_kg, dc.wall_temperature_k, dc.accommodation);
+  const pixel_scheduler::SpacecraftConfig& sc = config_.scheduler.spacecraft;
+  drag_n_ = parameters_.value(p_drag_scale_) *
+            free_molecular_drag::hexagonal_plate_drag_n(v_rel_b, rho, flow, sc.side_length_m, sc.thickness_m).norm();
+  const double demand_n = std::max(0.0, std::min(drag_n_ + owed_n_s_ / dc.catch_up_time_s, dc.max_demand_ratio * drag_n_));
+  force_n_ = demand_n * v_hat_b;
 
   last_firings_ = 0;
-  if (!modes_.may_fire()) return;
+  if (!modes_.may_fire()) {
+    owed_n_s_ = 0.0;
+    return;
+  }
   pixel_scheduler::Demand demand{};
   demand.force_b_n = force_n_;
   demand.torque_b_nm = torque_nm_;
@@ -147,6 +157,7 @@ void DupsPointingController::point(const CycleContext& ctx) noexcept {
     events_.emit(EventId::kScheduleShortfall, bits);
   }
   shortfall_ = !st.demand_met;
+  owed_n_s_ += (drag_n_ - st.force_delivered_b_n.dot(v_hat_b)) * ctx.period_s;
   for (std::size_t i = 0; i < plan.count; ++i) {
     const pixel_scheduler::Firing& fr = plan.firings[i];
     msgs::DupsFireCommand m;
@@ -177,7 +188,10 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
   last_firings_ = 0;
   tracking_ = false;
   const Mode mode = modes_.mode();
-  if (mode != Mode::kNadirPointing && mode != Mode::kGroundTracking) return;
+  if (mode != Mode::kNadirPointing && mode != Mode::kGroundTracking) {
+    owed_n_s_ = 0.0;
+    return;
+  }
   if (!attitude_.valid() || !orbit_.valid()) {
     modes_.force(Mode::kSafe, ModeReason::kAttitudeLost);
     return;

@@ -16,11 +16,18 @@
 //             out), the AGT reference (Eqs. 24-30) for that target, else nadir (edge-on,
 //             the minimum-drag attitude between targets);
 //   torque    the attitude controller (feed-forward + PD, saturated to Eqs. 16-17);
-//   force     drag compensation along the air-relative velocity: D = 1/2 rho(h) v^2 C_D A,
-//             rho(h) an exponential atmosphere and A the projected area of the plate at its
-//             current attitude (facesheet |cos| + edge |sin|), scaled by
-//             drag_compensation_scale (parameter) -- an on-board estimate, coarser than the
-//             plant's Sentman model (physics.md Eq. 18), which the ground can trim;
+//   force     drag compensation along the air-relative velocity. The on-board estimate D:
+//             Sentman's free-molecular drag on all eight sides of the plate at its
+//             estimated attitude (physics.md Eq. 18, free_molecular_drag; edge-on, the
+//             facesheets' shear is most of it) in a Harris-Priester atmosphere
+//             (harris_priester: mean solar activity, diurnal bulge from the Sun's
+//             direction) of an assumed temperature and composition, times
+//             drag_compensation_scale (parameter: the ground trims it). Without a battery
+//             the DuPS has no power in eclipse, so the impulse not delivered is owed:
+//             owed += (D - delivered along v) cycle, and the demand is
+//             D + owed / catch_up_time, at most max_demand_ratio D, never below 0 -- the
+//             orbit-average compensation that physics.md's Eqs. 31-33 budget. The owed
+//             impulse is cleared outside the pointing modes and whenever firing is off;
 //   power     the solar array's measured power times dups_power_fraction (parameter);
 //   firing    only when the interlock allows (armed AND fire-enabled): the scheduler's
 //             firings for the next cycle, one DupsFireCommand each (slot = its index).
@@ -52,6 +59,17 @@ struct GroundTarget {
   double longitude_rad;  //!< east
 };
 
+//! fsw's on-board drag estimate and its compensation (see "force" above).
+struct OnboardDragConfig {
+  double temperature_k;              //!< [K] assumed temperature of the atmosphere
+  double mean_molecular_mass_kg;     //!< [kg] assumed mean molecular mass
+  double wall_temperature_k;         //!< [K] T_w of the plate
+  double accommodation;              //!< [-] alpha
+  double bulge_exponent;             //!< [-] Harris-Priester n (2 low inclination .. 6 polar)
+  double catch_up_time_s;            //!< [s] the owed impulse is repaid over this time
+  double max_demand_ratio;           //!< [-] demand at most this times D
+};
+
 struct DupsPointingConfig {
   pixel_scheduler::SchedulerConfig scheduler;
   hexsat_attitude::HexsatAttitudeConfig attitude;
@@ -59,10 +77,7 @@ struct DupsPointingConfig {
   navigation::GeomagneticModel field;
   double epoch_days_utc;            //!< [days] since J2000.0 UTC at clock time 0
   double tt_minus_utc_s;            //!< [s]
-  double drag_coefficient;          //!< [-] C_D of the flat plate (on-board estimate)
-  double density_reference_kg_m3;   //!< [kg/m^3] rho at the reference altitude
-  double density_reference_altitude_m;  //!< [m]
-  double density_scale_height_m;    //!< [m] H of rho = rho_ref exp(-(h - h_ref) / H)
+  OnboardDragConfig drag;
   double agt_margin_rad;            //!< [rad] AGT reference this far beyond the window
   double max_cross_track_rad;       //!< [rad] a target further off the ground track is not on this pass
   static constexpr std::size_t kMaxTargets = 16;
@@ -86,6 +101,8 @@ class DupsPointingController final : public Component, public ModeListener {
   const Eigen::Vector3d& torque_demand_nm() const noexcept { return torque_nm_; }
   const Eigen::Vector3d& force_demand_n() const noexcept { return force_n_; }
   double attitude_error_rad() const noexcept { return attitude_error_rad_; }
+  double drag_estimate_n() const noexcept { return drag_n_; }
+  double owed_impulse_n_s() const noexcept { return owed_n_s_; }
   bool tracking_target() const noexcept { return tracking_; }
   std::size_t firings_last_cycle() const noexcept { return last_firings_; }
   const pixel_scheduler::PixelScheduler& scheduler() const noexcept { return scheduler_; }
@@ -114,6 +131,8 @@ class DupsPointingController final : public Component, public ModeListener {
   Eigen::Vector3d torque_nm_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d force_n_ = Eigen::Vector3d::Zero();
   double attitude_error_rad_ = 0.0;
+  double drag_n_ = 0.0;
+  double owed_n_s_ = 0.0;
   bool tracking_ = false;
   bool acquired_reported_ = false;
   bool shortfall_ = false;

@@ -134,8 +134,8 @@ TEST(ConfigurationErrors, NameTheFileAndTheField) {
   EXPECT_TRUE(has(e, "mission.yaml: fsw.bdot.max_dipole_am2")) << e;
   e = config_error("cubedealps", [](YAML::Node& m) { m["faraday_cup"]["noise_current_a"] = -1.0; });
   EXPECT_TRUE(has(e, "mission.yaml: faraday_cup.noise_current_a")) << e;
-  e = config_error("hexsat", [](YAML::Node& m) { m["fsw"]["drag"]["density_scale_height_km"] = "high"; });
-  EXPECT_TRUE(has(e, "fsw.drag.density_scale_height_km: must be a number, got 'high'")) << e;
+  e = config_error("hexsat", [](YAML::Node& m) { m["fsw"]["drag"]["temperature_k"] = "high"; });
+  EXPECT_TRUE(has(e, "fsw.drag.temperature_k: must be a number, got 'high'")) << e;
   e = config_error("hexsat", [](YAML::Node& m) { m["fsw"]["navigation"]["epoch_utc"] = "soon"; });
   EXPECT_TRUE(has(e, "fsw.navigation.epoch_utc: 'soon' is not")) << e;
   e = config_error("pogsat", [](YAML::Node&) {}, [](YAML::Node& f) { f["executive"]["base_rate_hz"] = 0.0; });

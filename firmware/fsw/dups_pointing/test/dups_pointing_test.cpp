@@ -2,7 +2,8 @@
 // sun and field consistent with the epoch and the GNSS position (to 0.5 deg); pointing modes
 // are refused before that; in nadir pointing DupsFireCommand frames go out only when armed
 // and fire-enabled, within the hardware's slots and the pixel power limit; no power (eclipse),
-// no firing and a shortfall event; a pixel reported failed is never fired again; ground
+// no firing and a shortfall event; the drag estimate is Sentman's plate drag in the
+// Harris-Priester bounds, the impulse owed in eclipse is counted and repaid (capped); a pixel reported failed is never fired again; ground
 // tracking switches to the AGT reference near a target on the ground track; no heap.
 #include "dups_pointing.hpp"
 
@@ -11,6 +12,7 @@
 #include <set>
 
 #include "controller_rig.hpp"
+#include "free_molecular_drag.hpp"
 #include "frames/quaternion.hpp"
 #include "heap_guard.hpp"
 
@@ -22,12 +24,14 @@ namespace {
 constexpr double kRe = 6378137.0, kDeg = nav::kPi / 180.0;
 
 struct Rig : fsw::testing::ControllerRig {
-  //! target_latitude_deg: one ground target at that latitude, longitude 0 (else the config's).
-  explicit Rig(double target_latitude_deg = NAN) : ControllerRig("hexsat") {
+  //! target_latitude_deg: one ground target at that latitude, longitude 0 (else the config's);
+  //! catch_up_time_s: fsw.drag.catch_up_time_s (else the config's).
+  explicit Rig(double target_latitude_deg = NAN, double catch_up_time_s = NAN) : ControllerRig("hexsat") {
     if (std::isfinite(target_latitude_deg)) {
       config.dups->targets[0] = {target_latitude_deg * kDeg, 0.0};
       config.dups->target_count = 1;
     }
+    if (std::isfinite(catch_up_time_s)) config.dups->drag.catch_up_time_s = catch_up_time_s;
     dups = std::make_unique<fsw::DupsPointingController>(*config.dups, bus, modes, parameters, events, output);
     modes.add_listener(*dups);
     // A polar orbit at 250 km, over the equator at longitude 0 at t = 0, heading north.
@@ -102,6 +106,44 @@ TEST(DupsPointing, FiresOnlyArmedWithinSlotsAndPower) {
   r.saw_event(fsw::EventId::kScheduleShortfall);
   EXPECT_TRUE(r.cycle(false).empty());
   EXPECT_TRUE(r.saw_event(fsw::EventId::kScheduleShortfall));
+}
+
+TEST(DupsPointing, DragEstimateAndTheImpulseOwedInEclipse) {
+  Rig r(NAN, 1.0);  // repay the owed impulse over 1 s: the demand cap shows at once
+  for (int k = 0; k < 15; ++k) r.cycle();
+  ASSERT_EQ(r.modes.request(fsw::Mode::kNadirPointing, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+  r.modes.arm();
+  r.modes.fire_enable();
+  r.cycle();
+  // Nadir: a flat side into the flow, the facesheets edge-on. Sentman's C_D A for the
+  // configured temperature and composition; density within Harris-Priester's night and day
+  // values at 250 km (Table 3.8: 5.709e-11, 9.308e-11 kg/m^3).
+  const fsw::OnboardDragConfig& dc = r.config.dups->drag;
+  const double v = r.v_e.norm();  // ECEF velocity = velocity relative to the co-rotating air
+  const auto flow = pixelrig::free_molecular_drag::flow_parameters(v, dc.temperature_k, dc.mean_molecular_mass_kg,
+                                                                  dc.wall_temperature_k, dc.accommodation);
+  const double s = r.config.dups->scheduler.spacecraft.side_length_m, t = r.config.dups->scheduler.spacecraft.thickness_m;
+  const double shear = 2.0 * 1.5 * std::sqrt(3.0) * s * s / (flow.speed_ratio * std::sqrt(nav::kPi));
+  const double cd_a =
+      pixelrig::free_molecular_drag::hexagonal_plate_drag_n(Eigen::Vector3d(1, 0, 0), 1.0, flow, s, t).norm() / 0.5;
+  EXPECT_GT(cd_a, shear);  // the facesheets' shear is in it
+  const double d = r.dups->drag_estimate_n();
+  EXPECT_GT(d, 0.5 * 5.709e-11 * v * v * cd_a * 0.99);
+  EXPECT_LT(d, 0.5 * 9.308e-11 * v * v * cd_a * 1.01);
+  EXPECT_LT(r.dups->owed_impulse_n_s(), 0.1 * d);  // delivered in sunlight
+  // Eclipse, 10 s: nothing delivered, D x 10 s owed.
+  for (int k = 0; k < 100; ++k) r.cycle(false);
+  EXPECT_NEAR(r.dups->owed_impulse_n_s(), 10.0 * d, 0.05 * d);
+  // Sunlight again: D + owed / 1 s, capped at max_demand_ratio D, and the debt shrinks.
+  r.cycle();
+  EXPECT_NEAR(r.dups->force_demand_n().norm(), dc.max_demand_ratio * r.dups->drag_estimate_n(), 1e-9);
+  const double owed = r.dups->owed_impulse_n_s();
+  for (int k = 0; k < 10; ++k) r.cycle();
+  EXPECT_LT(r.dups->owed_impulse_n_s(), owed);
+  // Firing off: nothing is owed.
+  r.modes.disarm(0);
+  r.cycle(false);
+  EXPECT_EQ(r.dups->owed_impulse_n_s(), 0.0);
 }
 
 TEST(DupsPointing, FailedPixelIsNeverFiredAgain) {
