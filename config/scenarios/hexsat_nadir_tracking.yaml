@@ -2,7 +2,8 @@
 # Nadir pointing (body z to zenith, an edge into the flow) with the DuPS compensating the
 # drag; later the ground commands active ground tracking of the configured targets. fsw's
 # pixel scheduler turns the controller's torque and the drag force into pixel firings
-# within the array's power.
+# within the array's power. fsw's drag estimate: Sentman on the plate's eight sides in a
+# Harris-Priester atmosphere (config/missions/hexsat.yaml fsw.drag).
 name: hexsat_nadir_tracking
 description: >-
   HexSat s = 0.8 m at 250 km: Nadir pointing with DuPS drag compensation, then active ground
@@ -36,15 +37,20 @@ campaign:
     - {at_s: 2.0, command: arm}
     - {at_s: 2.0, command: fire-enable}
     - {at_s: 16110.0, command: set-mode, argument: GroundTracking}   # after three orbits
-  blocked: >-
-    Drag compensation falls short on the rig: fsw's along-track thrust is 18 % of the plant's
-    drag (short run: 0.045 of 0.244 N s), so the DuPS energy is 27 % of Eqs. 33-35. fsw's
-    on-board drag model (fsw.drag: exponential density 6e-11 kg/m^3 at 250 km, C_D 2.2 on the
-    edge's area) leaves out the facesheets' free-molecular shear at grazing incidence (Eq. 18's
-    A1 C_D1(0), about 3.6 times the edge's term at s = 0.8 m) and the epoch's solar activity
-    (the plant's Jacchia-77 near the 2025 maximum). Nadir pointing itself holds (p95 0.42 deg).
-    The fix belongs in fsw's drag estimate (Sentman on both facesheets, density from F10.7),
-    not in a tuned coefficient here.
+  full_blocked: >-
+    The full six orbits cannot pass with physics.md's DuPS and this plant, by physics, not by
+    a defect of fsw (measured on the rig, 6000 s from this file, seed 808). Propellant: a
+    pixel holds T_p m_pixel / mdot_f = 7.6 mN s; only the 528 edge pixels push in-plane and
+    only the sides near the flight direction push along it: the along-track impulse stopped
+    at 1.30 N s (t = 4900 s, aft pixels spent) against 4.5 N s of drag per orbit at 250 km;
+    all 1592 pixels hold 12 N s, 2.7 orbits of drag. Power: the plant has no battery and the
+    zenith-facing array gives nothing on the night half of the orbit (Eq. 3), so nothing
+    fires for ~2700 s; Nadir with z to zenith is gravity-gradient unstable in pitch
+    (I_zz = 2 I_xx, e-folding ~490 s) and the error grew to 68 deg before sunrise (regained
+    within ~500 s of it). Drag compensation over [300, 6000] s: 0.23; pointing p95 38 deg.
+    Needs a battery in the plant and fsw (orbit-average power, Eqs. 31-32) and more
+    along-track propellant (or a higher orbit). The short version (the first 10 min, sunlit,
+    propellant to spare) passes and CI runs it.
   short:
     duration_s: 600.0
     criteria:

@@ -41,8 +41,10 @@ def cmd_list(_args):
         print(f"{name:28s} {sc.mission:11s} {sc.duration_s / 3600:7.2f} h (short {short.duration_s:6.0f} s)  "
               f"cage {'in ' if sc.cage else 'out'}  {len(sc.criteria)} criteria  "
               f"{sc.description.splitlines()[0] if sc.description else ''}")
-        if sc.blocked:
-            print(f"{'':28s} BLOCKED (CI leaves it out): {sc.blocked}")
+        if short.blocked:
+            print(f"{'':28s} BLOCKED (CI leaves it out): {short.blocked}")
+        elif sc.full_blocked:
+            print(f"{'':28s} FULL LENGTH BLOCKED (CI runs the short version): {sc.full_blocked}")
     return 0
 
 

@@ -420,7 +420,7 @@ def judge(ctx, criteria):
             raise CriterionError(f"criterion '{c['name']}': check '{c['check']}' unknown (known: {', '.join(CHECKS)})")
         try:
             measured, expected, unit, passed, detail = fn(ctx, c)
-        except CriterionError:
+        except CriterionError:  # a ValueError too, but a scenario error: not "could not be evaluated"
             raise
         except (KeyError, IndexError, ValueError, ZeroDivisionError) as e:
             measured, expected, unit, passed, detail = math.nan, "-", "", False, f"could not be evaluated: {e!r}"

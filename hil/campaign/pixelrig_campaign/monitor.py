@@ -93,23 +93,24 @@ class Commander:
         self.sequence = 0
         self.link = DdsLink(domain=domain, wait_match=1, timeout=60.0, subscribe=()) if self.pending else None
 
-    def due(self, sim_time_s):
+    @staticmethod
+    def _build(spec, sequence):
         from pixelrig_ground.telecommand import Telecommand
+        argument = spec.parameter if spec.parameter is not None else spec.argument
+        return Telecommand.build(spec.command, argument=argument, value=spec.value, sequence=sequence)
+
+    def due(self, sim_time_s):
         while self.pending and self.pending[0].at_s <= sim_time_s:
             spec = self.pending.pop(0)
             self.sequence += 1
-            argument = spec.parameter if spec.parameter is not None else spec.argument
-            tc = Telecommand.build(spec.command, argument=argument, value=spec.value, sequence=self.sequence)
-            self.link.send(tc.frames(self.key))
+            self.link.send(self._build(spec, self.sequence).frames(self.key))
             self.sent.append((spec, self.sequence, time.time()))
             yield spec, self.sequence
 
-    def check(self, sim_time_s):
+    def check(self):
         """Validates every spec before the run starts (CommandRefused names the bad one)."""
-        from pixelrig_ground.telecommand import Telecommand
         for i, spec in enumerate(self.pending):
-            argument = spec.parameter if spec.parameter is not None else spec.argument
-            Telecommand.build(spec.command, argument=argument, value=spec.value, sequence=i + 1)
+            self._build(spec, i + 1)
 
     def close(self):
         if self.link:

@@ -83,8 +83,6 @@ def _plots(ctx):
     w = np.vstack([tr[f"omega_body_{a}_rad_s"] for a in "xyz"]) / DEG
     panel("Angular rate (truth)", "deg/s", [(tx, w[i], f"omega_{a}") for i, a in enumerate("xyz")]
           + [(tx, np.linalg.norm(w, axis=0), "|omega|")])
-    if "gyro_rate_x_rad_s" in tr:
-        pass
     panel("Firing (truth): time fired so far", "s", [(tx, tr["firing_time_s"], "firing time")]
           + ([(tx, tr["firing_outside_cone_s"], "outside the cone")] if tr["firing_outside_cone_s"].any() else [])
           + ([(tx, tr["firing_not_full_sun_s"], "not in full sun")] if tr["firing_not_full_sun_s"].any() else []))

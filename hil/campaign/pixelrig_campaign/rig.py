@@ -196,11 +196,10 @@ class Rig:
         subscribers = 0
         if cage:
             subscribers += 1
-            node = self._start("cage_node", [self.prog["cage_node"], f"_time_mode:={self.clock}", "_backend:=model",
-                                             f"_config:={ROOT / 'config' / 'cage' / 'cage.yaml'}",
-                                             f"_calibration:={calibration}", f"_can_interface:={self.interface}",
-                                             f"_plant_step_s:={cage_step_s}"])
-            del node
+            self._start("cage_node", [self.prog["cage_node"], f"_time_mode:={self.clock}", "_backend:=model",
+                                      f"_config:={ROOT / 'config' / 'cage' / 'cage.yaml'}",
+                                      f"_calibration:={calibration}", f"_can_interface:={self.interface}",
+                                      f"_plant_step_s:={cage_step_s}"])
         self.sim_bridge = self._start("sim_bridge", [
             self.prog["sim_bridge"], f"_scenario:={scenario_path}", f"_can_interface:={self.interface}",
             f"_mode:={'stepped' if self.clock == 'stepped' else 'realtime'}",

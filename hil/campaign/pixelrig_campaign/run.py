@@ -5,6 +5,8 @@ import sys
 import time
 from pathlib import Path
 
+import yaml
+
 from . import criteria as criteria_mod
 from . import records, report, scenario as scenario_mod
 from .monitor import BusMonitor, Commander
@@ -17,14 +19,14 @@ class Interrupted(Exception):
     pass
 
 
-def _progress_line(sc, mon, wall_s, done=False):
+def _progress_line(sc, mon, wall_s):
     t = mon.sim_time_s if mon.step >= 0 else 0.0
     speed = t / wall_s if wall_s > 0 else 0.0
     pct = 100.0 * t / sc.duration_s
     eta = (sc.duration_s - t) / speed if speed > 0 else float("nan")
     arm = " armed" if mon.armed else ""
     fire = "+fire-enabled" if mon.fire_enabled else ""
-    eta_text = f", about {eta / 60:.1f} min to go" if speed > 0 and not done else ""
+    eta_text = f", about {eta / 60:.1f} min to go" if speed > 0 else ""
     return (f"campaign: {sc.name}: t = {t:.0f} of {sc.duration_s:.0f} s ({pct:.0f} %), "
             f"{speed:.1f}x real time, {mon.step + 1} steps, mode {mon.mode}{arm}{fire}{eta_text}")
 
@@ -35,7 +37,7 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
     sc = scenario_mod.load(scenario_name, short=short, seed=seed, duration_s=duration_s)
     run = report.RunFolder(Path(out_dir).resolve())
     mission_path, scenario_path = scenario_mod.write_run_files(sc, run.path)
-    mission = scenario_mod.mission_config(sc)
+    mission = yaml.safe_load(mission_path.read_text())  # as flown (epoch included)
     prog = programs(build)
     if dds_domain is None:
         dds_domain = 40 + (os.getpid() % 150)
@@ -65,7 +67,7 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         rig.start(scenario_path, mission_path, sc.mission, sc.cage, sc.step_s, calibration)
         mon = BusMonitor(interface)
         commander = Commander(sc.telecommands, KEY_FILE, dds_domain)
-        commander.check(0.0)
+        commander.check()
         wall0 = time.monotonic()
         next_line = wall0 + (2.0 if sys.stderr.isatty() else 10.0)
         while True:
@@ -126,12 +128,10 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         facts["judge_error"] = str(e)
         facts["rig_ok"] = False
         doc = report.write_summary(run, facts, verdicts)
-    finally_error = None
     try:
         rig.finish()
     except OSError as e:
-        finally_error = f"the recordings could not be moved into {run.path}: {e}; they are in {rig.scratch}"
-        facts["store_error"] = finally_error
+        facts["store_error"] = f"the recordings could not be moved into {run.path}: {e}; they are in {rig.scratch}"
         report.write_summary(run, facts, verdicts)
     if interrupted:
         raise KeyboardInterrupt

@@ -9,6 +9,7 @@ Campaign keys (the plant ignores them; the runner strips them from the run's cop
     cage_calibration: optional calibration file for cage_node (else cage_node calibrates)
     short: {duration_s, criteria: {name: {key: value}}}   --short: CI's version of the run
     blocked: why the scenario cannot pass yet (a known defect); it still runs, CI leaves it out
+    full_blocked: why its full length cannot pass (the short version can: CI runs that one)
   criteria: [{name, check, ...}]            pass criteria (pixelrig_campaign/criteria.py)
 """
 import copy
@@ -58,7 +59,8 @@ class CampaignScenario:
     criteria: list = field(default_factory=list)
     mission_overrides: dict = field(default_factory=dict)
     description: str = ""
-    blocked: str = ""
+    blocked: str = ""       # this version (full or short) cannot pass yet: why
+    full_blocked: str = ""  # the full length cannot pass: why (campaign.full_blocked)
     faults_left_out: list = field(default_factory=list)
 
     @property
@@ -173,6 +175,8 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
         if c["name"] in names:
             raise ScenarioError(f"{where}: criteria[{i}]: name '{c['name']}' used twice")
         names.add(c["name"])
+    full_blocked = str(campaign.get("full_blocked") or "").strip()
+    blocked = str(campaign.get("blocked") or "").strip() or ("" if short else full_blocked)
     overrides = data.get("mission_overrides") or {}
     if not isinstance(overrides, dict):
         raise ScenarioError(f"{where}: mission_overrides: must map dotted paths to values")
@@ -181,7 +185,7 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
                             cage=bool((data.get("loop") or {}).get("cage", False)),
                             telecommands=sorted(tcs, key=lambda t: t.at_s), criteria=criteria,
                             mission_overrides=overrides, description=str(data.get("description", "")).strip(),
-                            blocked=str(campaign.get("blocked") or "").strip(), faults_left_out=left_out)
+                            blocked=blocked, full_blocked=full_blocked, faults_left_out=left_out)
 
 
 def mission_config(scenario):

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 
 from pixelrig_campaign import criteria, scenario
 from pixelrig_campaign.records import Series, load_truth, RecordError
@@ -50,6 +51,20 @@ def test_fsw_and_the_plant_share_the_scenario_epoch(tmp_path):
     mission_path, _ = scenario.write_run_files(sc, tmp_path)
     assert yaml.safe_load(mission_path.read_text())["orbit"]["epoch_utc"] == sc.data["epoch_utc"]
     assert sc.data["epoch_utc"] != yaml.safe_load((scenario.MISSION_DIR / "hexsat.yaml").read_text())["orbit"]["epoch_utc"]
+
+
+def test_full_blocked_blocks_the_full_length_only(tmp_path):
+    text = (scenario.SCENARIO_DIR / "pogsat_detumble.yaml").read_text()
+    data = yaml.safe_load(text)
+    data["campaign"]["full_blocked"] = "the propellant runs out"
+    path = tmp_path / "x.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert scenario.load(path).blocked == "the propellant runs out"
+    assert scenario.load(path).full_blocked == "the propellant runs out"
+    assert scenario.load(path, short=True).blocked == ""
+    data["campaign"]["blocked"] = "a defect"
+    path.write_text(yaml.safe_dump(data))
+    assert scenario.load(path, short=True).blocked == "a defect"
 
 
 def test_a_bad_override_names_the_path(tmp_path):
