@@ -180,6 +180,54 @@ Error Socket::send(const Frame& frame) noexcept {
   return n < 0 ? fail(errno) : Error::io_error;
 }
 
+std::size_t Socket::send_batch(const Frame* frames, std::size_t count, Error& error) noexcept {
+  error = Error::none;
+  if (fd_ < 0) {
+    error = Error::not_open;
+    return 0;
+  }
+  constexpr std::size_t kChunk = 32;
+  std::size_t sent = 0;
+  while (sent < count) {
+    can_frame raw[kChunk];
+    iovec io[kChunk];
+    mmsghdr messages[kChunk];
+    std::size_t n = 0;
+    Error invalid = Error::none;
+    for (; n < kChunk && sent + n < count; ++n) {
+      const Frame& frame = frames[sent + n];
+      if (frame.length > CAN_MAX_DLEN) invalid = Error::frame_too_long;
+      if (frame.id > (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) invalid = Error::invalid_identifier;
+      if (invalid != Error::none) break;  // the frames before it still go
+      raw[n] = can_frame{};
+      raw[n].can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0u) | (frame.remote ? CAN_RTR_FLAG : 0u);
+      raw[n].can_dlc = frame.length;
+      std::memcpy(raw[n].data, frame.data.data(), frame.length);
+      io[n] = iovec{&raw[n], sizeof raw[n]};
+      messages[n] = mmsghdr{};
+      messages[n].msg_hdr.msg_iov = &io[n];
+      messages[n].msg_hdr.msg_iovlen = 1;
+    }
+    if (n > 0) {
+      const int r = ::sendmmsg(fd_, messages, static_cast<unsigned>(n), MSG_DONTWAIT);
+      if (r < 0) {
+        error = fail(errno);
+        return sent;
+      }
+      sent += static_cast<std::size_t>(r);
+      if (static_cast<std::size_t>(r) < n) {
+        error = Error::would_block;  // the queue filled; a single send says more if it is worse
+        return sent;
+      }
+    }
+    if (invalid != Error::none) {
+      error = invalid;
+      return sent;
+    }
+  }
+  return sent;
+}
+
 Error Socket::send(const Frame& frame, int timeout_ms) noexcept {
   Error e = send(frame);
   if (e != Error::would_block && e != Error::buffer_full) return e;

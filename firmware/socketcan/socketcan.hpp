@@ -104,6 +104,10 @@ class Socket {
   [[nodiscard]] Error send(const Frame& frame) noexcept;
   // Waits up to timeout_ms for room in the transmit queue.
   [[nodiscard]] Error send(const Frame& frame, int timeout_ms) noexcept;
+  // Non-blocking, in order, in as few system calls as it can (sendmmsg, 32 frames each):
+  // a step's frames cost one call, not one each. Returns how many were sent; when fewer
+  // than count, error says why the next one was not (would_block when the queue filled).
+  [[nodiscard]] std::size_t send_batch(const Frame* frames, std::size_t count, Error& error) noexcept;
   // Waits up to timeout_ms (0: poll once; negative: wait indefinitely) for one frame.
   // A controller error frame is returned as its typed Error (see last_error_frame()).
   [[nodiscard]] Error receive(Frame& frame, int timeout_ms) noexcept;

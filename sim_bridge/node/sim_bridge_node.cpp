@@ -6,11 +6,12 @@
 //   sim_bridge _scenario:=config/scenarios/cubedealps_tumbling.yaml _can_interface:=vcan0
 //              [_mode:=stepped|realtime] [_step_timeout_s:=5] [_startup_timeout_s:=30]
 //              [_cage:=-1|0|1] [_wait_for_subscribers:=0] [_summary_file:=FILE]
-//              [_wait_for_truth_subscribers:=0] [_truth_csv:=FILE]
+//              [_wait_for_truth_subscribers:=0] [_truth_csv:=FILE] [_truth_bag:=FILE]
 //
 // ROS binds the loopback only: ROS_IP / ROS_HOSTNAME default to 127.0.0.1 and
 // ROS_MASTER_URI to http://127.0.0.1:11311; any other value is refused.
 #include <ros/ros.h>
+#include <rosbag/bag.h>
 #include <rosgraph_msgs/Clock.h>
 
 #include <chrono>
@@ -39,6 +40,7 @@ constexpr int kExitBus = 3;           // the CAN interface cannot be opened or w
 constexpr int kExitTimeout = 4;       // a participant did not answer a step in time
 constexpr int kExitInterrupted = 5;   // SIGINT/SIGTERM before the scenario's end
 constexpr int kExitEnvironment = 6;   // ROS would not be bound to the loopback
+constexpr int kExitRecording = 7;     // the truth bag cannot be written (what it holds is kept)
 
 constexpr double kUnixAtJ2000 = 946728000.0;  // 2000-01-01T12:00:00Z
 
@@ -86,6 +88,7 @@ struct Params {
   std::string summary_file;
   std::string data_dir;
   std::string truth_csv;  // the plant's time series (standalone/time_series.hpp), every output.interval_s
+  std::string truth_bag;  // /plant/truth written straight into a bag (no recorder process on the loop)
 };
 
 class Node {
@@ -103,6 +106,10 @@ class Node {
     rows_every_ = static_cast<std::uint64_t>(std::max(1.0, std::round(scenario.output_interval_s / scenario.step_s)));
     if (!p.truth_csv.empty()) {
       truth_ = std::make_unique<standalone::TimeSeriesWriter>(p.truth_csv, plant_, std::vector<std::string>{});
+    }
+    if (!p.truth_bag.empty()) {
+      // rosbag::BagException (cannot create the file) reaches main: a start-up error.
+      bag_ = std::make_unique<rosbag::Bag>(p.truth_bag, rosbag::bagmode::Write);
     }
   }
 
@@ -172,11 +179,15 @@ class Node {
   }
 
   void publish_state() {
-    const plant::PlantRecord r = plant_.record();
-    const ros::Time stamp(epoch_unix_s_ + r.time_s);
+    const ros::Time stamp(epoch_unix_s_ + plant_.time_s());
     rosgraph_msgs::Clock clock;
     clock.clock = stamp;
     clock_pub_.publish(clock);
+    // The full state only when someone takes it: every step for /plant/state's subscribers
+    // (cage_node), every output.interval_s for /plant/truth and the bag.
+    const bool truth_step = plant_.step_index() % rows_every_ == 0 || plant_.finished();
+    if (!truth_step && state_pub_.getNumSubscribers() == 0) return;
+    const plant::PlantRecord r = plant_.record();
     pixelrig_msgs::PlantState m;
     m.header.stamp = stamp;
     m.header.frame_id = "eci";
@@ -210,11 +221,25 @@ class Node {
     m.firing_not_full_sun_s = t.firing_not_full_sun_s;
     state_pub_.publish(m);
     // /plant/truth: the same, every output.interval_s (what a recording of a long run keeps).
-    if (r.step % rows_every_ == 0 || plant_.finished()) truth_pub_.publish(m);
+    if (truth_step) {
+      truth_pub_.publish(m);
+      if (bag_) write_bag(m);
+    }
   }
 
-  //! Puts this step's sensor and status frames (and any bus_garbage) on the bus.
-  bool send_step_frames() {
+  //! The truth into the bag; a failure (disk full) ends the run, the bag so far is kept.
+  void write_bag(const pixelrig_msgs::PlantState& m) {
+    try {
+      bag_->write("/plant/truth", m.header.stamp, m);
+    } catch (const rosbag::BagException& e) {
+      failure_ = std::string("cannot write the truth bag ") + params_.truth_bag + ": " + e.what();
+      ROS_FATAL("sim_bridge: %s", failure_.c_str());
+      bag_failed_ = true;
+    }
+  }
+
+  //! This step's sensor and status frames (and any bus_garbage), sampled and encoded.
+  std::vector<socketcan::Frame> step_frames() {
     const plant::SensorReadings readings = plant_.sample_sensors();
     if (truth_) {
       standalone::keep_latest(latest_, readings);
@@ -225,8 +250,17 @@ class Node {
     if (garbage > 0) {
       for (const auto& f : bridge_.garbage(garbage, garbage_stream_)) frames.push_back(f);
     }
-    for (const auto& f : frames) {
-      if (!send(f)) return false;
+    return frames;
+  }
+
+  //! One sendmmsg for the lot (one wake-up of each reader rather than one per frame); a
+  //! full queue falls back to send() frame by frame, which waits for room.
+  bool send_all(const std::vector<socketcan::Frame>& frames) {
+    socketcan::Error e = socketcan::Error::none;
+    std::size_t i = bus_.send_batch(frames.data(), frames.size(), e);
+    bridge_.counters().sent += i;
+    for (; i < frames.size(); ++i) {
+      if (!send(frames[i])) return false;
     }
     return true;
   }
@@ -294,19 +328,36 @@ class Node {
   }
 
   int run_stepped() {
+    // Where a step's wall time goes (the summary's step_wall_s: what limits the loop rate).
+    using Clock = std::chrono::steady_clock;
+    const auto add = [](double& total, Clock::time_point& since) {
+      const Clock::time_point now = Clock::now();
+      total += std::chrono::duration<double>(now - since).count();
+      since = now;
+    };
+    Clock::time_point t = Clock::now();
     while (!plant_.finished()) {
       if (g_stop || !ros::ok()) return kExitInterrupted;
       const auto k = static_cast<std::uint32_t>(plant_.step_index());
       // (a) the truth of step k; with the cage in the loop, its magnetometer frame for k.
       publish_state();
+      if (bag_failed_) return kExitRecording;
+      add(wall_.publish_s, t);
       if (cage_ && !wait_for_ack(k, 2)) return g_stop ? kExitInterrupted : kExitTimeout;
+      add(wall_.wait_cage_s, t);
       // (b) this step's sensor frames, then the tick.
-      if (!send_step_frames()) return kExitBus;
-      if (!send(bridge_.step_tick(k, plant_.time_s()))) return kExitBus;
+      std::vector<socketcan::Frame> frames = step_frames();
+      frames.push_back(bridge_.step_tick(k, plant_.time_s()));
+      add(wall_.sensors_s, t);
+      if (!send_all(frames)) return kExitBus;
+      add(wall_.send_s, t);
       // (c) fsw's actuator frames arrive (and are applied) before its ack.
       if (!wait_for_ack(k, 1)) return g_stop ? kExitInterrupted : kExitTimeout;
+      add(wall_.wait_fsw_s, t);
       plant_.advance();
       progress();
+      add(wall_.plant_s, t);
+      if (k == 0) wall_ = StepWall{};  // step 0 waits for the participants' start-up: not the loop
     }
     publish_state();  // the final state, t_end
     write_final_truth();
@@ -321,7 +372,8 @@ class Node {
       const double k = static_cast<double>(plant_.step_index());
       const auto deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>((k + 1.0) * period);
       publish_state();
-      if (!send_step_frames()) return kExitBus;
+      if (bag_failed_) return kExitRecording;
+      if (!send_all(step_frames())) return kExitBus;
       if (std::chrono::steady_clock::now() > deadline) ++overruns_;
       receive_until(deadline, 0, 0);  // commands as they come; acks are not waited for
       plant_.advance();
@@ -359,6 +411,9 @@ class Node {
       << ", \"unexpected\": " << c.unexpected << ", \"sent\": " << c.sent
       << ", \"send_failed\": " << c.send_failed << ", \"encode_failed\": " << c.encode_failed
       << ", \"garbage_sent\": " << c.garbage_sent << "}, \"realtime_overruns\": " << overruns_
+      << ", \"step_wall_s\": {\"plant\": " << wall_.plant_s << ", \"sensors\": " << wall_.sensors_s << ", \"send\": " << wall_.send_s
+      << ", \"publish\": " << wall_.publish_s << ", \"wait_fsw\": " << wall_.wait_fsw_s
+      << ", \"wait_cage\": " << wall_.wait_cage_s << "}"
       << ", \"sensor_faults\": {";
     bool first = true;
     for (std::size_t i = 0; i < plant::kSensorCount; ++i) {
@@ -388,8 +443,19 @@ class Node {
   ros::Publisher clock_pub_;
   double epoch_unix_s_ = 0.0;
   std::uint64_t overruns_ = 0;
+  //! Stepped mode: wall time in each phase of the step loop, summed over steps 1.. [s].
+  struct StepWall {
+    double plant_s = 0.0;      //!< plant_.advance(): the physics of one step
+    double sensors_s = 0.0;    //!< sampling the sensors, the truth CSV row, encoding the frames
+    double send_s = 0.0;       //!< sending the frames and the tick
+    double publish_s = 0.0;    //!< /clock, /plant/state, /plant/truth
+    double wait_fsw_s = 0.0;   //!< from the tick to fsw's ack: fsw's cycle, its frames, the bus
+    double wait_cage_s = 0.0;  //!< for cage_node's ack (cage in the loop)
+  } wall_;
   std::string failure_;
   std::unique_ptr<standalone::TimeSeriesWriter> truth_;
+  std::unique_ptr<rosbag::Bag> bag_;
+  bool bag_failed_ = false;
   std::uint64_t rows_every_ = 1;
   plant::SensorReadings latest_;
 };
@@ -417,10 +483,11 @@ int main(int argc, char** argv) {
   pnh.param<std::string>("summary_file", p.summary_file, "");
   pnh.param<std::string>("data_dir", p.data_dir, "");
   pnh.param<std::string>("truth_csv", p.truth_csv, "");
+  pnh.param<std::string>("truth_bag", p.truth_bag, "");
   // Parameters are per run: `_name:=value` arguments land on the parameter server and
   // would otherwise outlive this process and silently configure the next sim_bridge.
   for (const char* name : {"scenario", "can_interface", "mode", "step_timeout_s", "startup_timeout_s",
-                           "cage", "wait_for_subscribers", "wait_for_truth_subscribers", "summary_file", "data_dir", "truth_csv"}) {
+                           "cage", "wait_for_subscribers", "wait_for_truth_subscribers", "summary_file", "data_dir", "truth_csv", "truth_bag"}) {
     pnh.deleteParam(name);
   }
   if (p.scenario.empty()) {

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <sys/utsname.h>
 
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -186,6 +187,49 @@ TEST(SocketcanErrors, ControllerErrorFramesArriveAsTypedErrors) {
   ASSERT_EQ(quiet.open("vcan0", nullptr, 0, no_errors), Error::none);
   ASSERT_EQ(::send(tx.native_handle(), &raw, sizeof raw, 0), static_cast<ssize_t>(sizeof raw));
   EXPECT_EQ(quiet.receive(got, 100), Error::timeout);
+}
+
+TEST_F(VcanTest, BatchArrivesWholeAndInOrderAcrossChunks) {
+  Options big_buffer;
+  big_buffer.receive_buffer_bytes = 1 << 20;
+  Socket rx;
+  ASSERT_EQ(rx.open("vcan0", nullptr, 0, big_buffer), Error::none);
+  drain(rx);
+  std::array<Frame, 70> batch{};  // more than one sendmmsg chunk (32)
+  for (std::size_t i = 0; i < batch.size(); ++i) batch[i] = make_frame(0x200 + static_cast<std::uint32_t>(i), 8, static_cast<std::uint8_t>(i));
+  batch[5].extended = true;
+  batch[5].id = 0x1ABCDEF;
+  pixelrig::testing::HeapGuard guard;
+  Error e = Error::io_error;
+  ASSERT_EQ(tx_.send_batch(batch.data(), batch.size(), e), batch.size());
+  EXPECT_EQ(e, Error::none);
+  EXPECT_EQ(guard.allocations(), 0u);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    Frame got;
+    ASSERT_EQ(rx.receive(got, 1000), Error::none) << "frame " << i;
+    EXPECT_EQ(got.id, batch[i].id);
+    EXPECT_EQ(got.extended, batch[i].extended);
+    EXPECT_EQ(got.data, batch[i].data);
+  }
+}
+
+TEST_F(VcanTest, BatchStopsBeforeABadFrameAndSaysWhy) {
+  Socket rx;
+  ASSERT_EQ(rx.open("vcan0", nullptr, 0, Options{}), Error::none);
+  drain(rx);
+  std::array<Frame, 4> batch{make_frame(0x101, 2), make_frame(0x102, 2), make_frame(0x800, 2), make_frame(0x104, 2)};
+  Error e = Error::none;
+  EXPECT_EQ(tx_.send_batch(batch.data(), batch.size(), e), 2u);
+  EXPECT_EQ(e, Error::invalid_identifier);
+  Frame got;
+  ASSERT_EQ(rx.receive(got, 1000), Error::none);
+  EXPECT_EQ(got.id, 0x101u);
+  ASSERT_EQ(rx.receive(got, 1000), Error::none);
+  EXPECT_EQ(got.id, 0x102u);
+  EXPECT_EQ(rx.receive(got, 100), Error::timeout) << "nothing after the refused frame";
+  Socket closed;
+  EXPECT_EQ(closed.send_batch(batch.data(), 1, e), 0u);
+  EXPECT_EQ(e, Error::not_open);
 }
 
 TEST_F(VcanTest, SendAndReceiveDoNotAllocate) {
