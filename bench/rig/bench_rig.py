@@ -5,8 +5,10 @@ For each repetition: the raw ping-pong (rig_pingpong drive/answer: StepTick out,
 back, nothing else), then every shipped scenario on the whole rig (campaign run_one with its
 duration capped), each measured over the steady part of its run (the last 80 % of its
 clock.csv, so start-up is left out). Prints the medians: steps per second of each, the full
-loop's fraction of the raw rate (goal: at least half), and each scenario's speed against
-real time."""
+loop's fraction of the raw rate (goal: at least half), each scenario's speed against real
+time, and where a step's wall time goes (sim_bridge's step_wall_s: the plant's physics,
+sampling and encoding the sensors, sending their frames and the tick, ROS publishing,
+waiting for fsw's ack, for the cage's), which says what limits the rate."""
 import argparse
 import json
 import statistics
@@ -48,6 +50,20 @@ def steady_rate(run_folder, step_s):
     return sim / step_s / wall if wall > 0 else float("nan")
 
 
+PHASES = ("plant", "sensors", "send", "publish", "wait_fsw", "wait_cage")
+PHASE_HEADS = ("plant", "sensors", "send", "ros", "wait fsw", "wait cage")
+
+
+def step_phases_ms(run_folder):
+    """ms per step in each phase of sim_bridge's loop (plant_summary.json), or None."""
+    try:
+        doc = json.loads((Path(run_folder) / "plant_summary.json").read_text())
+        wall, steps = doc["step_wall_s"], int(doc["steps"]) - 1
+    except (OSError, ValueError, KeyError):
+        return None
+    return [1e3 * float(wall[p]) / steps for p in PHASES] if steps > 0 else None
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--build-dir", default=str(ROOT / "build" / "release"))
@@ -59,6 +75,7 @@ def main():
     build = Path(a.build_dir)
     names = a.scenarios or sorted(scenario.shipped())
     raw, full = [], {n: [] for n in names}
+    phases = {n: [] for n in names}
     out = Path(tempfile.mkdtemp(prefix="bench-rig-", dir=ROOT / ".pixelrig"))
     for r in range(a.repeats):
         rp = raw_pingpong(build, a.raw_steps)
@@ -70,6 +87,7 @@ def main():
             doc = run_one(n, out / f"{n}-{r}", short=True, duration_s=min(a.duration, sc.duration_s), progress=False)
             rate = steady_rate(out / f"{n}-{r}", sc.step_s)
             full[n].append((rate, sc.step_s, doc.get("rig_ok")))
+            phases[n].append(step_phases_ms(out / f"{n}-{r}"))
             print(f"bench rig: repeat {r + 1}/{a.repeats}: {n}: {rate:.0f} steps/s (rig {'ok' if doc.get('rig_ok') else 'FAILED'})",
                   file=sys.stderr, flush=True)
     raw_med = statistics.median(raw)
@@ -85,6 +103,14 @@ def main():
         med = statistics.median(rates)
         step_s = full[n][0][1]
         print(f"{n:34s} {med:9.0f} {100 * med / raw_med:7.1f} % {med * step_s:12.1f}")
+    print(f"\nwhere a step's wall time goes (ms per step, medians; sim_bridge's step_wall_s)")
+    print(f"{'loop':34s} " + " ".join(f"{h:>9s}" for h in PHASE_HEADS))
+    print(f"{'raw C++ ping-pong (rig_pingpong)':34s} " + " ".join(f"{'-':>9s}" for _ in range(4)) +
+          f" {1e3 / raw_med:9.2f} {'-':>9s}")
+    for n in names:
+        rows = [x for x in phases[n] if x]
+        if rows:
+            print(f"{n:34s} " + " ".join(f"{statistics.median(r[i] for r in rows):9.2f}" for i in range(len(PHASES))))
     print(f"(goal: the full loop at least half the raw rate; run folders in {out})")
 
 

@@ -35,37 +35,43 @@ class BusMonitor:
         self._thread.start()
 
     def _loop(self):
-        while not self._stop.is_set():
-            try:
-                msg = self.bus.recv(0.2)
-            except can.CanError:
-                continue
-            if msg is None:
-                continue
-            if msg.arbitration_id == STEP_TICK:
-                # One per step: unpacked by hand (the DBC's layout: step u32, sim_time_s u32
-                # in ms, little-endian), as cantools' decoding would cost the loop a core's
-                # fifth in the VM. A frame of another length is not the plant's tick.
-                if len(msg.data) != 8:
-                    continue
-                step, ms = struct.unpack("<II", bytes(msg.data))
-                self.step = step
-                self.sim_time_s = ms * 1e-3
-                ns = int(msg.timestamp * 1e9)
-                if ns - self._last_clock_ns >= 200_000_000:
-                    self.clock.append((ns, self.sim_time_s))
-                    self._last_clock_ns = ns
-                continue
-            try:
-                _, v = codec.decode(msg.arbitration_id, bytes(msg.data))
-            except codec.FrameError:
-                continue
-            if msg.arbitration_id == HK_MODE:
-                self.mode = MODE_NAMES.get(int(v["mode"]), str(v["mode"]))
-                self.armed = bool(v["armed"])
-                self.fire_enabled = bool(v["fire_enabled"])
-            elif msg.arbitration_id == TC_ACK:
-                self.acks[int(v["sequence"])] = TC_RESULTS.get(int(v["result"]), str(v["result"]))
+        # Drains what arrived every 50 ms: one wake-up per 50 ms, not one per step (the
+        # kernel's receive timestamps keep the clock exact).
+        while not self._stop.wait(0.05):
+            while True:
+                try:
+                    msg = self.bus.recv(0)
+                except can.CanError:
+                    break
+                if msg is None:
+                    break
+                self._handle(msg)
+
+    def _handle(self, msg):
+        if msg.arbitration_id == STEP_TICK:
+            # One per step: unpacked by hand (the DBC's layout: step u32, sim_time_s u32
+            # in ms, little-endian), as cantools' decoding would cost the loop a core's
+            # fifth in the VM. A frame of another length is not the plant's tick.
+            if len(msg.data) != 8:
+                return
+            step, ms = struct.unpack("<II", bytes(msg.data))
+            self.step = step
+            self.sim_time_s = ms * 1e-3
+            ns = int(msg.timestamp * 1e9)
+            if ns - self._last_clock_ns >= 200_000_000:
+                self.clock.append((ns, self.sim_time_s))
+                self._last_clock_ns = ns
+            return
+        try:
+            _, v = codec.decode(msg.arbitration_id, bytes(msg.data))
+        except codec.FrameError:
+            return
+        if msg.arbitration_id == HK_MODE:
+            self.mode = MODE_NAMES.get(int(v["mode"]), str(v["mode"]))
+            self.armed = bool(v["armed"])
+            self.fire_enabled = bool(v["fire_enabled"])
+        elif msg.arbitration_id == TC_ACK:
+            self.acks[int(v["sequence"])] = TC_RESULTS.get(int(v["result"]), str(v["result"]))
 
     def close(self):
         self._stop.set()

@@ -3,7 +3,8 @@
   RUN/
     scenario.yaml, mission.yaml   what was flown (the scenario as run, the mission with overrides)
     store/                        the ground store (ground_recorder, over the ground link)
-    truth.bag                     rosbag of /plant/state (and /cage/status with the cage)
+    truth.bag                     rosbag of /plant/truth (/plant/state every output.interval_s)
+    cage.bag                      rosbag of /cage/status (the cage in the loop)
     truth.csv                     the plant's time series with the run totals (sim_bridge)
     bus.log                       candump -L log of every frame on the bus
     clock.csv                     wall time -> simulated time (StepTick)
@@ -31,6 +32,7 @@ class RunFolder:
 
     store = property(lambda self: self.path / "store")
     truth_bag = property(lambda self: self.path / "truth.bag")
+    cage_bag = property(lambda self: self.path / "cage.bag")
     truth_csv = property(lambda self: self.path / "truth.csv")
     bus_log = property(lambda self: self.path / "bus.log")
     clock = property(lambda self: self.path / "clock.csv")
@@ -135,6 +137,6 @@ tr.fail td:nth-child(4){{color:#c00;font-weight:bold}} figure{{margin:1em 0}} h1
 <h2>Criteria</h2><table><tr><th>criterion</th><th>measured</th><th>expected</th><th>result</th><th>detail</th></tr>{''.join(rows)}</table>
 <h2>Plots</h2>{plots}
 <h2>Run</h2><table>{facts}</table>
-<p>Files: store/ (ground store), truth.bag (rosbag), truth.csv, bus.log (candump), summary.json, logs/.
+<p>Files: store/ (ground store), truth.bag (rosbag), cage.bag (with the cage), truth.csv, bus.log (candump), summary.json, logs/.
 Written {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}.</p></body></html>"""
     run.html.write_text(page)

@@ -1,11 +1,12 @@
 """The rig of one run: every process of the HIL loop as a watched child, started in order and
 stopped in reverse, each with its own log file in the run folder.
 
-  rosmaster (127.0.0.1:port) -> rosbag record (truth) -> candump (bus log) -> ground_link ->
-  ground_recorder (the ground store) -> fsw -> cage_node (if in the loop) -> sim_bridge
+  rosmaster (127.0.0.1:port) -> rosbag record (/cage/status, if the cage is in the loop) ->
+  candump (bus log) -> ground_link -> ground_recorder (the ground store) -> fsw ->
+  cage_node (if in the loop) -> sim_bridge (writes the truth bag and CSV itself)
 
 sim_bridge is the master of time (stepped) and the last to start: it waits for its
-/plant/state subscribers (rosbag, cage_node) and for fsw's first StepAck. The run ends when
+/plant/state subscriber (cage_node) and for fsw's first StepAck. The run ends when
 sim_bridge exits; any other process that exits before is a failure of the run.
 """
 import os
@@ -150,7 +151,8 @@ class Rig:
             self.scratch = None
         base = self.scratch or run.path
         self.store_path = base / "store"
-        self.bag_path = run.truth_bag     # small (1 Hz): written in place
+        self.bag_path = run.truth_bag     # small (1 Hz): written in place, by sim_bridge
+        self.cage_bag_path = run.cage_bag
         self.bus_log_path = base / "bus.log"
         logs = run.path / "logs"
         logs.mkdir(parents=True, exist_ok=True)
@@ -176,12 +178,12 @@ class Rig:
         run = self.run
         master = self._start("rosmaster", [SYSTEM_PYTHON, "/usr/bin/rosmaster", "--core", "-p", self.ros_port, "-w", "3"])
         wait_port(self.ros_port, master, 120)
-        # /plant/truth is /plant/state every output.interval_s: a 40-hour run's bag stays small.
-        topics = ["/plant/truth"] + (["/cage/status"] if cage else [])
-        # rosbag's C++ recorder itself (not the Python wrapper, whose exit on SIGINT would
-        # leave the bag .active): SIGINT closes the bag.
-        self._start("rosbag", ["/usr/lib/rosbag/record", "--quiet", "--min-space", "50M",
-                                  "-O", self.bag_path] + topics)
+        if cage:
+            # rosbag's C++ recorder itself (not the Python wrapper, whose exit on SIGINT would
+            # leave the bag .active): SIGINT closes the bag. Only with the cage: the truth bag
+            # is sim_bridge's own (a recorder idles at a fifth of a VM core).
+            self._start("rosbag", ["/usr/lib/rosbag/record", "--quiet", "--min-space", "50M",
+                                   "-O", self.cage_bag_path, "/cage/status"])
         self._start("candump", ["candump", "-L", self.interface], stdout_path=self.bus_log_path)
         dds = ["--domain", self.dds_domain]
         self._start("ground_link", [self.prog["ground_link"], "--can", self.interface] + dds)
@@ -204,7 +206,7 @@ class Rig:
             self.prog["sim_bridge"], f"_scenario:={scenario_path}", f"_can_interface:={self.interface}",
             f"_mode:={'stepped' if self.clock == 'stepped' else 'realtime'}",
             f"_step_timeout_s:={self.step_timeout_s}", f"_startup_timeout_s:={self.startup_timeout_s}",
-            f"_wait_for_subscribers:={subscribers}", "_wait_for_truth_subscribers:=1", f"_truth_csv:={run.truth_csv}",
+            f"_wait_for_subscribers:={subscribers}", f"_truth_csv:={run.truth_csv}", f"_truth_bag:={self.bag_path}",
             f"_summary_file:={run.plant_summary}"])
 
     def check(self):

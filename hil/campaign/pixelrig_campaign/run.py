@@ -119,7 +119,7 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         telemetry, damage = records.load_telemetry(rig.store_path, run.clock)
         if damage:
             facts["store_damage"] = damage
-        cage = records.load_cage(rig.bag_path) if sc.cage else None
+        cage = records.load_cage(rig.cage_bag_path) if sc.cage else None
         ctx = criteria_mod.Context(truth, telemetry, plant_summary, mission, sc, run.path, prog, cage)
         verdicts = criteria_mod.judge(ctx, sc.criteria)
         doc = report.write_summary(run, facts, verdicts)
