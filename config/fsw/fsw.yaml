@@ -35,6 +35,7 @@ inputs:
     sun_sensor: 0.35
     solar_array: 0.35
     gnss: 2.5                  # 1 Hz
+    battery: 3.5               # 1 Hz BatteryStatus: 3 missed reports
   max_frame_age_s: 0.5         # realtime: a frame whose kernel timestamp is older is stale
   # Plausibility beyond the DBC's ranges (*assumed*):
   gyro_max_rate_rad_s: 2.4     # the frame carries +-2.5 rad/s per axis
@@ -42,6 +43,7 @@ inputs:
   field_max_nt: 100000.0
   sun_norm_tolerance: 0.1      # a valid sun vector's norm within 1 +- this
   array_max_power_w: 1300.0
+  battery_max_power_w: 500.0   # |into or out of the battery|; the store's own limits are ~100 W
   gnss_min_altitude_km: 60.0   # |r_ecef| - 6378.137 km outside: implausible
   gnss_max_altitude_km: 3000.0
   gnss_min_speed_m_s: 5000.0   # |v_ecef| in LEO: 6.9-7.8 km/s

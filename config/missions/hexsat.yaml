@@ -82,6 +82,25 @@ actuators:
   magnetorquer:
     max_dipole_am2: [1.0, 1.0, 1.0]  # *assumed*: per body axis, saturation
 
+power:
+  # The plant's electrical power system (sim_bridge/plant/power/): the DuPS draws from the
+  # bus, which the array (Eq. 3) and this battery feed; a firing the bus cannot power runs
+  # at the fraction it can. physics.md budgets power as an orbit average (Eqs. 31-32), which
+  # needs a store, but sizes none: every figure here is *assumed*. Sizing: the night at
+  # 250 km (eclipse ~2,150 s, plus the arcs where the zenith-facing array gives little) is
+  # ~2,700 s; the DuPS then needs ~30 W for the drag (0.35 mN / T_p at s = 0.8 m) plus a few
+  # W of attitude control, the avionics 10 W: ~35 Wh a night, a third of this battery.
+  battery:
+    capacity_wh: 100.0             # *assumed*: eight 18650 Li-ion cells (~13 Wh each)
+    initial_state_of_charge: 0.8   # *assumed*
+    max_charge_w: 100.0            # *assumed*: charge regulator, ~C/1
+    max_discharge_w: 80.0          # *assumed*
+    charge_efficiency: 0.95        # *assumed*
+    discharge_efficiency: 0.95     # *assumed*
+    base_load_w: 10.0              # *assumed*: avionics, always on
+    bus_voltage_v: 28.0            # as sensors.solar_array.bus_voltage_v
+    status_rate_hz: 1.0            # BatteryStatus, 1 Hz
+
 # ---- plant dynamics and environment (sim_bridge/plant; loaded by plant_config) --------
 # A value written as a field path (e.g. spacecraft.mass_kg) is read from that field.
 orbit:
@@ -202,9 +221,15 @@ fsw:
     wall_temperature_k: 300.0             # §2 Sentman T_w, *assumed* (as the plant)
     accommodation_coefficient: 1.0        # §2 full accommodation, *assumed* (as the plant)
     bulge_exponent: 4.0                   # Harris-Priester n: 2 low inclination .. 6 polar; 51.6 deg
-    # No battery: in eclipse the DuPS cannot fire, the impulse it owes is repaid in sunlight.
+    # Impulse the DuPS could not deliver (no power: the battery at its reserve at night) is
+    # owed and repaid when power returns.
     catch_up_time_s: 1800.0               # *assumed*: a third of an orbit
     max_demand_ratio: 3.0                 # *assumed*: at most 3 D (the eclipse is ~0.4 of the orbit)
+  power:
+    # What the DuPS may take from the battery (power.battery above: 80 W out at most, 10 W
+    # of it the avionics'); BatteryStatus at 1 Hz (config/fsw/fsw.yaml inputs.max_age_s).
+    battery_share_w: 60.0                 # *assumed*: 80 W less the avionics and a margin
+    battery_reserve_pct: 30.0             # *assumed*: below, the store is kept for the avionics
   ground_tracking:
     # Active ground tracking (physics.md section 2): the AGT reference while the nearest
     # target is within the tracking window (hexsat_attitude.tracking_half_window_deg) plus

@@ -40,7 +40,8 @@ const char* describe(FrameOutcome outcome) {
 
 CanBridge::CanBridge(const plant::Plant& plant)
     : vat_status_clock_(plant.vat() ? plant.vat()->config().status_rate_hz : 1.0),
-      hall_status_clock_(plant.hall() ? plant.hall()->config().status_rate_hz : 1.0) {}
+      hall_status_clock_(plant.hall() ? plant.hall()->config().status_rate_hz : 1.0),
+      battery_status_clock_(plant.battery() ? plant.battery()->config().status_rate_hz : 1.0) {}
 
 template <class Msg>
 bool CanBridge::push(const Msg& msg, std::vector<Frame>& out) {
@@ -161,6 +162,14 @@ std::vector<Frame> CanBridge::step_frames(const plant::SensorReadings& r, const 
     m.anode_propellant_g = clamp(std::round(hall->anode_propellant_kg() * 1e4) / 10.0, 0.0, 6553.5);
     m.cathode_xenon_g = clamp(std::round(hall->cathode_propellant_kg() * 1e5) / 100.0, 0.0, 655.35);
     m.counter = hall_counter_++ % 256u;
+    push(m, out);
+  }
+  if (const plant::Battery* battery = plant.battery(); battery && battery_status_clock_.due(t)) {
+    msgs::BatteryStatus m;
+    m.state_of_charge_pct = clamp(std::round(battery->state_of_charge() * 1000.0) / 10.0, 0.0, 100.0);
+    m.power_w = clamp(std::round(battery->power_w() * 20.0) / 20.0, -1600.0, 1600.0);
+    m.voltage_v = clamp(std::round(battery->config().bus_voltage_v * 1000.0) / 1000.0, 0.0, 60.0);
+    m.counter = battery_counter_++ % 256u;
     push(m, out);
   }
   return out;

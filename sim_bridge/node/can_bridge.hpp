@@ -67,8 +67,8 @@ class CanBridge {
 
   //! The frames of one step, in the order they go on the bus: sensor samples due now
   //! (GyroRates, FaradayCup, Magnetometer, SunSensor, SolarArray, GnssPosition,
-  //! GnssVelocity), then actuator status (VatStatus per face, DupsStatus, HallStatus) at
-  //! their rates.
+  //! GnssVelocity), then actuator status (VatStatus per face, DupsStatus, HallStatus) and
+  //! BatteryStatus at their rates.
   std::vector<socketcan::Frame> step_frames(const plant::SensorReadings& readings,
                                             const plant::Plant& plant);
   //! StepTick(step, sim_time_s).
@@ -96,9 +96,11 @@ class CanBridge {
   std::string last_rejection_;
   plant::SampleClock vat_status_clock_;
   plant::SampleClock hall_status_clock_;
+  plant::SampleClock battery_status_clock_;
   std::uint32_t dups_rotating_ = 0;
   std::uint32_t dups_counter_ = 0;
   std::uint32_t hall_counter_ = 0;
+  std::uint32_t battery_counter_ = 0;
 };
 
 }  // namespace pixelrig::sim_bridge

@@ -208,6 +208,9 @@ class Node {
     m.shadow_fraction = r.shadow_fraction;
     m.solar_array_power_w = r.solar_array_power_w;
     m.propellant_remaining_kg = r.propellant_remaining_kg;
+    m.battery_energy_j = r.battery_energy_j;
+    m.battery_state_of_charge = r.battery_state_of_charge;
+    m.battery_power_w = r.battery_power_w;
     m.thruster_firing = r.thruster_firing;
     const plant::RunTotals& t = plant_.totals();
     m.firing_time_s = t.firing_time_s;
@@ -219,6 +222,8 @@ class Node {
     m.firing_outside_cone_s = t.firing_outside_cone_s;
     m.firing_far_outside_cone_s = t.firing_far_outside_cone_s;
     m.firing_not_full_sun_s = t.firing_not_full_sun_s;
+    m.dups_power_limited_s = t.dups_power_limited_s;
+    m.power_unmet_j = t.power_unmet_j;
     state_pub_.publish(m);
     // /plant/truth: the same, every output.interval_s (what a recording of a long run keeps).
     if (truth_step) {

@@ -44,5 +44,7 @@ add_subdirectory(lifetime)
 # ---- sensors and actuators (their own folders; added by their owners) ----
 add_subdirectory(sensors)
 add_subdirectory(actuators)
+# the electrical power system: the battery between the array and the loads
+add_subdirectory(power)
 # the composition (Plant, Scenario): what the node and the standalone simulator drive
 add_subdirectory(plant)

@@ -23,6 +23,7 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, const plant::Plant& 
   dups_ = plant.dups() != nullptr;
   hall_ = plant.hall() != nullptr;
   magnetorquer_ = plant.magnetorquer() != nullptr;
+  battery_ = plant.battery() != nullptr;
 
   std::vector<std::string> c = {"time_s", "step"};
   vec3(c, "position_eci", "m");
@@ -49,6 +50,10 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, const plant::Plant& 
   if (dups_) c.insert(c.end(), {"dups_pixels_fired", "dups_pixels_spent"});
   if (hall_) c.insert(c.end(), {"hall_firing", "hall_cathode_xenon_kg", "hall_firing_outside_full_sun_s"});
   if (magnetorquer_) vec3(c, "magnetorquer_dipole", "a_m2");
+  if (battery_) {
+    c.insert(c.end(), {"battery_energy_j", "battery_state_of_charge", "battery_power_w", "dups_power_limited_s",
+                       "power_unmet_j"});
+  }
   c.insert(c.end(), extra.begin(), extra.end());
 
   const plant::Scenario& s = plant.scenario();
@@ -56,7 +61,7 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, const plant::Plant& 
                s.name.c_str(), s.file.c_str(), s.mission.c_str(),
                static_cast<unsigned long long>(s.seed), s.step_s);
   std::fprintf(file_, "# columns carry their units in their names: _s, _m, _m_s, _rad_s, _t, _w, "
-                      "_kg, _n, _n_m, _a, _a_m2; others are dimensionless; empty = not sampled\n");
+                      "_kg, _n, _n_m, _a, _a_m2, _j; others are dimensionless; empty = not sampled\n");
   for (std::size_t i = 0; i < c.size(); ++i) std::fprintf(file_, "%s%s", i ? "," : "", c[i].c_str());
   std::fprintf(file_, "\n");
 }
@@ -154,6 +159,13 @@ void TimeSeriesWriter::write(const plant::Plant& plant, const plant::SensorReadi
     number(plant.hall()->firing_outside_full_sun_s());
   }
   if (magnetorquer_) v3(plant.magnetorquer()->dipole_body_am2());
+  if (battery_) {
+    number(r.battery_energy_j);
+    number(r.battery_state_of_charge);
+    number(r.battery_power_w);
+    number(t.dups_power_limited_s);
+    number(t.power_unmet_j);
+  }
   for (const double x : extra) number(x);
   end_row();
 }

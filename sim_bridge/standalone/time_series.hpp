@@ -53,6 +53,7 @@ class TimeSeriesWriter {
   bool dups_ = false;
   bool hall_ = false;
   bool magnetorquer_ = false;
+  bool battery_ = false;
 };
 
 }  // namespace pixelrig::standalone

@@ -41,3 +41,5 @@ def test_actuator_status_rates_fit_the_bus_definition():
     h = yaml.safe_load((MISSIONS / "hexsat.yaml").read_text())["actuators"]["dups_grid"]
     step_hz = 10.0
     assert (h["max_simultaneous_pixels"] + h["rotating_status_per_step"]) * step_hz <= dbc_rate("hexsat", "DupsStatus")
+    battery = yaml.safe_load((MISSIONS / "hexsat.yaml").read_text())["power"]["battery"]
+    assert battery["status_rate_hz"] <= dbc_rate("hexsat", "BatteryStatus")

@@ -23,6 +23,7 @@ const char* sensor_name(Sensor s) noexcept {
     case Sensor::kSunSensor: return "sun_sensor";
     case Sensor::kSolarArray: return "solar_array";
     case Sensor::kGnss: return "gnss";
+    case Sensor::kBattery: return "battery";
   }
   return "?";
 }
@@ -39,6 +40,7 @@ bool BusInput::receives(std::uint32_t id) noexcept {
     case msgs::VatStatus::frame_id:
     case msgs::DupsStatus::frame_id:
     case msgs::HallStatus::frame_id:
+    case msgs::BatteryStatus::frame_id:
     case msgs::TcHeader::frame_id:
     case msgs::TcArgument::frame_id:
     case msgs::TcAuth::frame_id:
@@ -167,6 +169,17 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       samples_.array.counter = static_cast<int>(m.counter);
       break;
     }
+    case msgs::BatteryStatus::frame_id: {
+      msgs::BatteryStatus m;
+      if (!decode(m)) return;
+      if (!(std::abs(m.power_w) <= limits_.battery_max_power_w)) return implausible();
+      if (stale_now() || stuck(samples_.battery, static_cast<int>(m.counter))) return;
+      samples_.battery.value = {m.state_of_charge_pct, m.power_w, m.voltage_v};
+      samples_.battery.time_s = now;
+      samples_.battery.ever = true;
+      samples_.battery.counter = static_cast<int>(m.counter);
+      break;
+    }
     case msgs::GnssPosition::frame_id: {
       msgs::GnssPosition m;
       if (!decode(m)) return;
@@ -276,6 +289,7 @@ void BusInput::update_health(const CycleContext& ctx) noexcept {
   if (fresh(samples_.field.time_s, Sensor::kMagnetometer)) h |= sensor_bit(Sensor::kMagnetometer);
   if (fresh(samples_.sun.time_s, Sensor::kSunSensor)) h |= sensor_bit(Sensor::kSunSensor);
   if (fresh(samples_.array.time_s, Sensor::kSolarArray)) h |= sensor_bit(Sensor::kSolarArray);
+  if (fresh(samples_.battery.time_s, Sensor::kBattery)) h |= sensor_bit(Sensor::kBattery);
   if (fresh(samples_.gnss.value.position_time_s, Sensor::kGnss) &&
       fresh(samples_.gnss.value.velocity_time_s, Sensor::kGnss)) {
     h |= sensor_bit(Sensor::kGnss);

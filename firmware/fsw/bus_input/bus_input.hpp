@@ -9,7 +9,8 @@
 //   3. wrong length                      -> rejected_length
 //   4. a signal outside the DBC range, non-finite, or implausible beyond it (limits
 //      below: rate norm, field strength, sun vector norm, GNSS radius and speed, Faraday
-//      current outside the sensor's range, the wrong number of cup faces)
+//      current outside the sensor's range, the wrong number of cup faces, a battery's
+//      power beyond battery_max_power_w)
 //                                        -> rejected_range
 //   5. stale: a rolling counter that did not move (a stuck sensor repeats itself), or, on
 //      the real-time clock, a kernel receive timestamp older than max_frame_age_s
@@ -50,8 +51,9 @@ enum class Sensor : std::uint8_t {
   kSunSensor = 4,
   kSolarArray = 5,
   kGnss = 6,
+  kBattery = 7,  //!< BatteryStatus (HexSat's power system)
 };
-inline constexpr std::size_t kSensorCount = 7;
+inline constexpr std::size_t kSensorCount = 8;
 constexpr std::uint8_t sensor_bit(Sensor s) noexcept {
   return static_cast<std::uint8_t>(1u << static_cast<unsigned>(s));
 }
@@ -68,6 +70,7 @@ struct BusInputLimits {
   double field_max_t;            //!< [T]
   double sun_norm_tolerance;     //!< [-] a valid sun vector's norm within 1 +- this
   double array_max_power_w;      //!< [W]
+  double battery_max_power_w;    //!< [W] |BatteryStatus.power_w| above: implausible
   double gnss_min_radius_m;      //!< [m] |r_ecef| outside: implausible
   double gnss_max_radius_m;      //!< [m]
   double gnss_min_speed_m_s;     //!< [m/s] |v_ecef| outside: implausible
@@ -97,6 +100,12 @@ struct SunReading {
 
 struct ArrayReading {
   double power_w = 0.0, voltage_v = 0.0, current_a = 0.0;
+};
+
+struct BatteryReading {
+  double state_of_charge_pct = 0.0;  //!< [%]
+  double power_w = 0.0;              //!< [W] into the battery, - discharging
+  double voltage_v = 0.0;            //!< [V]
 };
 
 struct GnssReading {
@@ -132,6 +141,7 @@ struct SensorSamples {
   Sample<Eigen::Vector3d> field;         //!< [T] B_b
   Sample<SunReading> sun;
   Sample<ArrayReading> array;
+  Sample<BatteryReading> battery;
   Sample<GnssReading> gnss;              //!< time_s: the older of position and velocity
   std::array<Sample<VatStatusReading>, 2> vat;  //!< per face
   Sample<HallStatusReading> hall;

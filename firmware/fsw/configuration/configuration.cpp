@@ -175,6 +175,7 @@ void load_fsw_file(const std::string& path, FswConfig& c) {
   l.max_age_s[static_cast<std::size_t>(Sensor::kSunSensor)] = r.number(age, a, "sun_sensor", 0.01, 60);
   l.max_age_s[static_cast<std::size_t>(Sensor::kSolarArray)] = r.number(age, a, "solar_array", 0.01, 60);
   l.max_age_s[static_cast<std::size_t>(Sensor::kGnss)] = r.number(age, a, "gnss", 0.01, 600);
+  l.max_age_s[static_cast<std::size_t>(Sensor::kBattery)] = r.number(age, a, "battery", 0.01, 600);
   l.max_frame_age_s = r.number(in, "inputs", "max_frame_age_s", 0.01, 60);
   l.gyro_max_rate_rad_s = r.number(in, "inputs", "gyro_max_rate_rad_s", 0.01, 2.5);
   l.field_min_t = 1e-9 * r.number(in, "inputs", "field_min_nt", 0, 131000);
@@ -182,6 +183,7 @@ void load_fsw_file(const std::string& path, FswConfig& c) {
   if (!(l.field_min_t < l.field_max_t)) fail(path, "inputs.field_max_nt", "must be above field_min_nt");
   l.sun_norm_tolerance = r.number(in, "inputs", "sun_norm_tolerance", 0.0, 1.0);
   l.array_max_power_w = r.number(in, "inputs", "array_max_power_w", 0.0, 1300.0);
+  l.battery_max_power_w = r.number(in, "inputs", "battery_max_power_w", 0.0, 1600.0);
   const double re = 6378137.0;
   l.gnss_min_radius_m = re + 1e3 * r.number(in, "inputs", "gnss_min_altitude_km", -500, 40000);
   l.gnss_max_radius_m = re + 1e3 * r.number(in, "inputs", "gnss_max_altitude_km", -500, 40000);
@@ -253,6 +255,10 @@ void load_dups(const std::string& file, const YAML::Node& mission, const YAML::N
   d->drag.bulge_exponent = r.number(drag, "fsw.drag", "bulge_exponent", 2.0, 6.0);
   d->drag.catch_up_time_s = r.number(drag, "fsw.drag", "catch_up_time_s", 1.0, 1e5);
   d->drag.max_demand_ratio = r.number(drag, "fsw.drag", "max_demand_ratio", 1.0, 10.0);
+
+  const YAML::Node pw = r.node(fsw, "fsw", "power");
+  d->power.battery_share_w = r.number(pw, "fsw.power", "battery_share_w", 0.0, 1600.0);
+  d->power.battery_reserve_pct = r.number(pw, "fsw.power", "battery_reserve_pct", 0.0, 100.0);
 
   const YAML::Node gt = r.node(fsw, "fsw", "ground_tracking");
   d->agt_margin_rad = kDeg * r.number(gt, "fsw.ground_tracking", "margin_deg", 0.0, 30.0);

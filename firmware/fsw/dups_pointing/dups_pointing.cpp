@@ -144,8 +144,12 @@ void DupsPointingController::point(const CycleContext& ctx) noexcept {
   pixel_scheduler::Demand demand{};
   demand.force_b_n = force_n_;
   demand.torque_b_nm = torque_nm_;
-  demand.power_available_w =
+  const double array_w =
       input_.healthy(Sensor::kSolarArray) ? s.array.value.power_w * parameters_.value(p_power_fraction_) : 0.0;
+  const bool battery_usable = input_.healthy(Sensor::kBattery) &&
+                              s.battery.value.state_of_charge_pct > config_.power.battery_reserve_pct;
+  power_available_w_ = array_w + (battery_usable ? config_.power.battery_share_w : 0.0);
+  demand.power_available_w = power_available_w_;
   demand.cycle_s = ctx.period_s;
   const pixel_scheduler::Schedule& plan = scheduler_.schedule(demand);
   const pixel_scheduler::ScheduleStatus& st = plan.status;

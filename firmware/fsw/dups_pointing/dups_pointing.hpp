@@ -22,13 +22,17 @@
 //             facesheets' shear is most of it) in a Harris-Priester atmosphere
 //             (harris_priester: mean solar activity, diurnal bulge from the Sun's
 //             direction) of an assumed temperature and composition, times
-//             drag_compensation_scale (parameter: the ground trims it). Without a battery
-//             the DuPS has no power in eclipse, so the impulse not delivered is owed:
+//             drag_compensation_scale (parameter: the ground trims it). Whatever the
+//             DuPS could not deliver (no power: an empty battery at night) is owed:
 //             owed += (D - delivered along v) cycle, and the demand is
 //             D + owed / catch_up_time, at most max_demand_ratio D, never below 0 -- the
 //             orbit-average compensation that physics.md's Eqs. 31-33 budget. The owed
 //             impulse is cleared outside the pointing modes and whenever firing is off;
-//   power     the solar array's measured power times dups_power_fraction (parameter);
+//   power     the solar array's measured power times dups_power_fraction (parameter),
+//             plus the battery's share (fsw.power.battery_share_w) while BatteryStatus is
+//             healthy and its state of charge above battery_reserve_pct: below the
+//             reserve, or with no fresh report, the DuPS lives on the array alone and
+//             the store is left to the avionics;
 //   firing    only when the interlock allows (armed AND fire-enabled): the scheduler's
 //             firings for the next cycle, one DupsFireCommand each (slot = its index).
 // No attitude (never determined, or no fix for max_unaided_s) or no orbit in a pointing
@@ -70,6 +74,12 @@ struct OnboardDragConfig {
   double max_demand_ratio;           //!< [-] demand at most this times D
 };
 
+//! What the DuPS may take from the battery (see "power" above).
+struct OnboardPowerConfig {
+  double battery_share_w;      //!< [W] the DuPS' share of the battery's discharge power
+  double battery_reserve_pct;  //!< [%] at or below, the DuPS takes nothing from it
+};
+
 struct DupsPointingConfig {
   pixel_scheduler::SchedulerConfig scheduler;
   hexsat_attitude::HexsatAttitudeConfig attitude;
@@ -78,6 +88,7 @@ struct DupsPointingConfig {
   double epoch_days_utc;            //!< [days] since J2000.0 UTC at clock time 0
   double tt_minus_utc_s;            //!< [s]
   OnboardDragConfig drag;
+  OnboardPowerConfig power;
   double agt_margin_rad;            //!< [rad] AGT reference this far beyond the window
   double max_cross_track_rad;       //!< [rad] a target further off the ground track is not on this pass
   static constexpr std::size_t kMaxTargets = 16;
@@ -103,6 +114,8 @@ class DupsPointingController final : public Component, public ModeListener {
   double attitude_error_rad() const noexcept { return attitude_error_rad_; }
   double drag_estimate_n() const noexcept { return drag_n_; }
   double owed_impulse_n_s() const noexcept { return owed_n_s_; }
+  //! [W] the power the scheduler was given in the last pointing cycle.
+  double power_available_w() const noexcept { return power_available_w_; }
   bool tracking_target() const noexcept { return tracking_; }
   std::size_t firings_last_cycle() const noexcept { return last_firings_; }
   const pixel_scheduler::PixelScheduler& scheduler() const noexcept { return scheduler_; }
@@ -133,6 +146,7 @@ class DupsPointingController final : public Component, public ModeListener {
   double attitude_error_rad_ = 0.0;
   double drag_n_ = 0.0;
   double owed_n_s_ = 0.0;
+  double power_available_w_ = 0.0;
   bool tracking_ = false;
   bool acquired_reported_ = false;
   bool shortfall_ = false;

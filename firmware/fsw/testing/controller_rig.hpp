@@ -127,6 +127,14 @@ struct ControllerRig {
     m.counter = counter % 256;
     pending.push_back(frame_of(m));
   }
+  void battery(double state_of_charge_pct, double power_w) {
+    msgs::BatteryStatus m;
+    m.state_of_charge_pct = state_of_charge_pct;
+    m.power_w = power_w;
+    m.voltage_v = 28;
+    m.counter = counter % 256;
+    pending.push_back(frame_of(m));
+  }
   void gnss(const Eigen::Vector3d& r_ecef_m, const Eigen::Vector3d& v_ecef_m_s) {
     msgs::GnssPosition p;
     p.pos_x_ecef_m = r_ecef_m.x();

@@ -90,7 +90,12 @@ def _plots(ctx):
           + ([(tx, tr["firing_not_full_sun_s"], "not in full sun")] if tr["firing_not_full_sun_s"].any() else []))
     panel("Power (truth)", "W", [(tx, tr["solar_array_power_w"], "solar array"),
                                   (tx, tr["shadow_fraction"] * max(1.0, tr["solar_array_power_w"].max()),
-                                   "sigma (scaled)")])
+                                   "sigma (scaled)")]
+          + ([(tx, tr["battery_power_w"], "into the battery")] if "battery_power_w" in tr else []))
+    if "battery_state_of_charge" in tr:
+        panel("Battery (truth)", "%", [(tx, 100.0 * tr["battery_state_of_charge"], "state of charge")]
+              + ([(tx, tr["dups_power_limited_s"] / max(1.0, tr["time_s"][-1]) * 100.0,
+                   "DuPS power-limited, % of time so far")] if tr["dups_power_limited_s"].any() else []))
     panel("Propellant (truth)", "kg", [(tx, tr["propellant_remaining_kg"], "remaining")])
     hp = ctx.telemetry.get("HkPropulsion")
     if hp and hp.t_s:

@@ -16,6 +16,9 @@ float64[3] field_eci_t            # geomagnetic field at the spacecraft [T]
 float64[3] field_body_t           # the same in the body frame: the Helmholtz cage's target [T]
 float64 solar_array_power_w
 float64 propellant_remaining_kg   # mission's main propellant (VAT fuel, DuPS pixels, Hall anode)
+float64 battery_energy_j          # energy stored (0 without a battery) [J]
+float64 battery_state_of_charge   # energy stored over capacity
+float64 battery_power_w           # into the battery over the last step, - discharging [W]
 float64[3] thrust_body_n          # thruster force this step, body frame
 float64[3] torque_body_n_m        # total external torque this step, body frame
 bool thruster_firing
@@ -29,3 +32,5 @@ float64 abs_omega_change_rad_s    # sum of |omega_k+1 - omega_k| [rad/s]
 float64 firing_outside_cone_s     # Cube-de-ALPS: fired with the cup's true SN < SN_firing [s]
 float64 firing_far_outside_cone_s # ... with the cup's true SN < 1 [s]
 float64 firing_not_full_sun_s     # fired while sigma < 1 [s]
+float64 dups_power_limited_s      # the DuPS got less power than its firings commanded [s]
+float64 power_unmet_j             # load energy the battery could not give [J]

@@ -208,6 +208,32 @@ TEST(CanBridge, HallCommandAndStatus) {
   EXPECT_EQ(p.magnetorquer()->dipole_body_am2().x(), 1.0);
 }
 
+TEST(CanBridge, BatteryStatusCarriesTheStoreAtItsRate) {
+  plant::Plant p(scenario_for("hexsat", 3.0), dynamics_for("hexsat"));
+  ASSERT_NE(p.battery(), nullptr);
+  CanBridge bridge(p);
+  int sent = 0;
+  std::optional<msgs::BatteryStatus> last;
+  while (!p.finished()) {
+    const auto frames = bridge.step_frames(p.sample_sensors(), p);
+    if (auto b = find<msgs::BatteryStatus>(frames)) {
+      ++sent;
+      EXPECT_NEAR(b->state_of_charge_pct, 100.0 * p.battery()->state_of_charge(), 0.05);
+      EXPECT_NEAR(b->power_w, p.battery()->power_w(), 0.025);
+      EXPECT_EQ(b->voltage_v, 28.0);
+      EXPECT_EQ(b->counter, static_cast<double>(sent - 1));
+      last = b;
+    }
+    p.advance();
+  }
+  EXPECT_EQ(sent, 3);  // power.battery.status_rate_hz: 1 Hz over 3 s
+  ASSERT_TRUE(last);
+  // Cube-de-ALPS has no battery: no frame.
+  plant::Plant c(scenario_for("cubedealps", 1.0), dynamics_for("cubedealps"));
+  CanBridge cb(c);
+  EXPECT_FALSE(find<msgs::BatteryStatus>(cb.step_frames(c.sample_sensors(), c)));
+}
+
 TEST(CanBridge, GarbageFramesAreMalformedOrRandomSensorFrames) {
   plant::Plant p(scenario_for("cubedealps"), dynamics_for("cubedealps"));
   CanBridge bridge(p);

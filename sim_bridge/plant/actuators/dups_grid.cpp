@@ -54,20 +54,34 @@ DupsCommandResult DupsGrid::command(std::size_t pixel, double power_w, double du
   return DupsCommandResult::accepted;
 }
 
-ActuatorOutput DupsGrid::step(double t_s, double dt_s) {
+double DupsGrid::fire_time_s(const Firing& f, double t_s, double dt_s, double power_fraction) const {
+  const pixel_scheduler::Pixel& px = table_->pixel(f.pixel);
+  if (px.health == pixel_scheduler::PixelHealth::kFailed || !(px.fuel_kg > 0.0)) return 0.0;
+  const double flow_kg_s = config_.spacecraft.mass_flow_per_power_kg_s_w * f.power_w * power_fraction;
+  const double fire_s = std::min({dt_s, f.until_s - t_s, px.fuel_kg / flow_kg_s});
+  return fire_s > 0.0 ? fire_s : 0.0;
+}
+
+double DupsGrid::demand_w(double t_s, double dt_s) const {
+  double w = 0.0;
+  for (const Firing& f : active_) w += f.power_w * fire_time_s(f, t_s, dt_s, 1.0) / dt_s;
+  return w;
+}
+
+ActuatorOutput DupsGrid::step(double t_s, double dt_s, double power_fraction) {
   ActuatorOutput out;
   fired_last_step_.clear();
   const auto& sc = config_.spacecraft;
+  const double fraction = std::clamp(power_fraction, 0.0, 1.0);
   for (const Firing& f : active_) {
-    const pixel_scheduler::Pixel& px = table_->pixel(f.pixel);
-    if (px.health == pixel_scheduler::PixelHealth::kFailed || !(px.fuel_kg > 0.0)) continue;
-    const double flow_kg_s = sc.mass_flow_per_power_kg_s_w * f.power_w;
-    const double fire_s = std::min({dt_s, f.until_s - t_s, px.fuel_kg / flow_kg_s});
+    if (!(fraction > 0.0)) break;
+    const double fire_s = fire_time_s(f, t_s, dt_s, fraction);
     if (!(fire_s > 0.0)) continue;
+    const double power_w = f.power_w * fraction;
+    const double flow_kg_s = sc.mass_flow_per_power_kg_s_w * power_w;
     const double share = fire_s / dt_s;
-    out.add_point_force(table_->thrust_direction_b(f.pixel) *
-                            (sc.thrust_to_power_n_w * f.power_w * share),
-                        px.position_b_m);
+    out.add_point_force(table_->thrust_direction_b(f.pixel) * (sc.thrust_to_power_n_w * power_w * share),
+                        table_->pixel(f.pixel).position_b_m);
     out.mass_flow_kg_s += flow_kg_s * share;
     out.firing = true;
     table_->consume_fuel_kg(f.pixel, flow_kg_s * fire_s);

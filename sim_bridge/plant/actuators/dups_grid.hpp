@@ -12,6 +12,10 @@
 //   burn     a full pixel lasts m_pixel / (P mdot_f) s; a pixel stops when its fuel is
 //            gone (spent); pixels are re-ignitable until then.
 // The step's output is the mean force and torque (fired time / dt of the thrust).
+// Power: the grid draws the commanded power of its firing pixels (demand_w) from the bus;
+// when the bus gives only a fraction of it (a mission with a battery: power/battery.hpp),
+// every firing pixel runs at that fraction of its power, so its thrust and flow scale
+// alike (both linear in P).
 // A failed pixel (scenario fault) accepts commands but produces nothing.
 // Rejected commands (counted by the caller): unknown pixel, power above the pixel's
 // limit, more simultaneous firings than the hardware's slots.
@@ -48,7 +52,10 @@ class DupsGrid {
   explicit DupsGrid(const DupsGridConfig& config);
 
   DupsCommandResult command(std::size_t pixel, double power_w, double duration_s, double now_s);
-  ActuatorOutput step(double t_s, double dt_s);
+  //! [W] mean electrical power the firings would draw over [t_s, t_s + dt_s) at full power.
+  double demand_w(double t_s, double dt_s) const;
+  //! Fires over [t_s, t_s + dt_s), every pixel at power_fraction (in [0, 1]) of its command.
+  ActuatorOutput step(double t_s, double dt_s, double power_fraction = 1.0);
   void fail_pixel(std::size_t pixel);
 
   std::size_t size() const { return table_->size(); }
@@ -71,6 +78,9 @@ class DupsGrid {
     double power_w;
     double until_s;
   };
+
+  //! [s] how long f fires within [t_s, t_s + dt_s) at power_fraction of its power (0: not).
+  double fire_time_s(const Firing& f, double t_s, double dt_s, double power_fraction) const;
 
   DupsGridConfig config_;
   std::unique_ptr<pixel_scheduler::PixelTable> table_;  // ~160 kB: on the heap

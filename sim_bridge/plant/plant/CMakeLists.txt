@@ -15,7 +15,7 @@ pixelrig_warnings(plant_config_node)
 # sim_bridge node and the standalone plant_run both drive.
 add_library(plant STATIC plant.cpp scenario.cpp)
 target_include_directories(plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(plant PUBLIC plant_propagator plant_sensors plant_actuators
+target_link_libraries(plant PUBLIC plant_propagator plant_sensors plant_actuators plant_power
   plant_config_node plant_earth)
 pixelrig_warnings(plant)
 

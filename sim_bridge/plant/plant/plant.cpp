@@ -97,6 +97,12 @@ Plant::Plant(const Scenario& scenario, const PlantConfig& dynamics)
         magnetorquer_ = std::make_unique<Magnetorquer>(load_magnetorquer_config(mission));
       }
     }
+    if (mission.has_value("power") && mission.child("power").has_value("battery")) {
+      if (!sensors_.has(SensorId::solar_array)) {
+        throw ConfigError("power.battery: needs sensors.solar_array (the array that charges it)");
+      }
+      battery_ = std::make_unique<Battery>(load_battery_config(mission));
+    }
     if (vat_ && mission.has_value("faraday_cup")) {
       cone_sn_firing_ = mission.child("faraday_cup").number("sn_firing", Range::closed(0.5, 100.0));
     }
@@ -186,6 +192,11 @@ PlantRecord Plant::record() const {
   if (vat_) r.propellant_remaining_kg = vat_->fuel_remaining_kg();
   if (dups_) r.propellant_remaining_kg = dups_->fuel_remaining_kg();
   if (hall_) r.propellant_remaining_kg = hall_->anode_propellant_kg();
+  if (battery_) {
+    r.battery_energy_j = battery_->energy_j();
+    r.battery_state_of_charge = battery_->state_of_charge();
+    r.battery_power_w = battery_->power_w();
+  }
   r.thrust_body_n = last_output_.force_body_n;
   r.actuator_torque_body_n_m = last_output_.torque_body_n_m;
   r.thruster_firing = last_output_.firing;
@@ -232,7 +243,26 @@ void Plant::advance() {
   apply_actuator_faults();
   ActuatorOutput out;
   if (vat_) out += vat_->step(t, dt);
-  if (dups_) out += dups_->step(t, dt);
+  // The bus: what the array gives at t_k and the battery can add, shared by the firings.
+  const double array_w = battery_ ? sensors_.solar_array_power_w(truth(), environment()) : 0.0;
+  double dups_load_w = 0.0;
+  if (dups_) {
+    double fraction = 1.0;
+    if (battery_) {
+      const double demand_w = dups_->demand_w(t, dt);
+      const double available_w = battery_->available_w(array_w, dt);
+      if (demand_w > available_w) {
+        fraction = available_w / demand_w;
+        totals_.dups_power_limited_s += dt;
+      }
+      dups_load_w = demand_w * fraction;
+    }
+    out += dups_->step(t, dt, fraction);
+  }
+  if (battery_) {
+    battery_->step(array_w, dups_load_w, dt);
+    totals_.power_unmet_j = battery_->unmet_j();
+  }
   if (hall_) out += hall_->step(t, dt, environment().shadow_fraction);
   const Eigen::Vector3d dipole =
       magnetorquer_ ? magnetorquer_->dipole_body_am2() : Eigen::Vector3d::Zero();

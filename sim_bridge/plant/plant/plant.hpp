@@ -11,7 +11,11 @@
 //
 // Faults act inside: a sensor fault changes what sample_sensors() reports while it is
 // active; a pixel failure kills its pixel when its start is reached (for good); a
-// thruster failure silences the Hall thruster while active. bus_garbage is the node's
+// thruster failure silences the Hall thruster while active.
+// Power: a mission with `power.battery` has its DuPS fed from the bus (array + battery,
+// power/battery.hpp); a step in which the bus cannot give what the firings command runs
+// every pixel at the fraction it can. Without it (Cube-de-ALPS, POGSat) nothing limits the
+// actuators' power here: their flight software's gating is what the rig tests. bus_garbage is the node's
 // (bus_garbage_frames()). Randomness: every model owns a stream seeded from the scenario
 // seed and its name, so the same scenario and seed give bit-identical runs.
 #pragma once
@@ -27,6 +31,7 @@
 #include "actuators/magnetorquer.hpp"
 #include "actuators/vat_grid.hpp"
 #include "plant/scenario.hpp"
+#include "power/battery.hpp"
 #include "propagator/propagator.hpp"
 #include "sensors/sensor_suite.hpp"
 
@@ -44,6 +49,10 @@ struct PlantRecord {
   Eigen::Vector3d field_body_t = Eigen::Vector3d::Zero();  //!< the cage's target
   double solar_array_power_w = 0.0;          //!< Eq. 3, noiseless (0 without an array)
   double propellant_remaining_kg = 0.0;      //!< the mission's main propellant
+  //! Battery (0 without one): energy stored, E / capacity, power into it over the last step.
+  double battery_energy_j = 0.0;
+  double battery_state_of_charge = 0.0;
+  double battery_power_w = 0.0;
   //! The last step's actuator output, [t_k-1, t_k) (zero at step 0):
   Eigen::Vector3d thrust_body_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d actuator_torque_body_n_m = Eigen::Vector3d::Zero();
@@ -70,6 +79,10 @@ struct RunTotals {
   double firing_far_outside_cone_s = 0.0;
   //! Firing time while the array was not in full sun (sigma < 1): POGSat's gate.
   double firing_not_full_sun_s = 0.0;
+  //! Time the DuPS got less power than its firings commanded (the bus was short).
+  double dups_power_limited_s = 0.0;
+  //! [J] load energy the battery could not give (a brown-out; 0 without a battery).
+  double power_unmet_j = 0.0;
 };
 
 //! Counts for the run's final summary.
@@ -121,6 +134,8 @@ class Plant {
   const DupsGrid* dups() const { return dups_.get(); }
   const HallThruster* hall() const { return hall_.get(); }
   const Magnetorquer* magnetorquer() const { return magnetorquer_.get(); }
+  //! The battery; nullptr where the mission has none.
+  const Battery* battery() const { return battery_.get(); }
   //! DuPS commands through here are counted when rejected.
   DupsCommandResult command_dups(std::size_t pixel, double power_w, double duration_s);
 
@@ -147,6 +162,7 @@ class Plant {
   std::unique_ptr<DupsGrid> dups_;
   std::unique_ptr<HallThruster> hall_;
   std::unique_ptr<Magnetorquer> magnetorquer_;
+  std::unique_ptr<Battery> battery_;
   std::vector<FaultSpec> faults_;           //!< random pixels resolved
   std::vector<bool> fault_applied_;
   std::uint64_t step_ = 0;

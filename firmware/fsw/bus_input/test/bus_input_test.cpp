@@ -19,7 +19,7 @@ namespace {
 
 fsw::BusInputLimits limits() {
   fsw::BusInputLimits l{};
-  l.max_age_s = {0.35, 0.35, 0.35, 0.35, 0.35, 0.35, 2.5};
+  l.max_age_s = {0.35, 0.35, 0.35, 0.35, 0.35, 0.35, 2.5, 3.5};
   l.max_frame_age_s = 0.5;
   l.gyro_max_rate_rad_s = 2.0;
   l.cup_faces = 1;
@@ -29,6 +29,7 @@ fsw::BusInputLimits limits() {
   l.field_max_t = 1e-4;
   l.sun_norm_tolerance = 0.1;
   l.array_max_power_w = 1300;
+  l.battery_max_power_w = 500;
   l.gnss_min_radius_m = 6.4e6;
   l.gnss_max_radius_m = 9.4e6;
   l.gnss_min_speed_m_s = 5000;
@@ -132,6 +133,44 @@ TEST(BusInput, HealthFollowsFreshnessWithEvents) {
   r.bus.update_health(at(2.0));
   EXPECT_FALSE(r.bus.healthy(fsw::Sensor::kGyro));
   EXPECT_EQ(r.bus.counters().rejected_stale, 5u);
+}
+
+fsw::Frame battery(double soc_pct, double power_w, int counter) {
+  msgs::BatteryStatus m;
+  m.state_of_charge_pct = soc_pct;
+  m.power_w = power_w;
+  m.voltage_v = 28.0;
+  m.counter = counter;
+  return frame_of(m);
+}
+
+TEST(BusInput, BatteryStatusIsCheckedAndAgesLikeASensor) {
+  Rig r;
+  r.bus.process(battery(62.5, -41.0, 0), at(1.0));
+  r.bus.update_health(at(1.0));
+  EXPECT_TRUE(r.bus.healthy(fsw::Sensor::kBattery));
+  EXPECT_NEAR(r.bus.samples().battery.value.state_of_charge_pct, 62.5, 0.05);
+  EXPECT_NEAR(r.bus.samples().battery.value.power_w, -41.0, 0.025);
+  r.bus.process(battery(70.0, -900.0, 1), at(1.1));  // in the DBC's range, beyond the limit
+  EXPECT_EQ(r.bus.counters().rejected_range, 1u);
+  fsw::Frame over = battery(0.0, 0.0, 2);
+  over.data[0] = 0xFF;  // state of charge raw 1023 -> 102.3 % > 100 %
+  over.data[1] |= 0x03;
+  r.bus.process(over, at(1.2));
+  EXPECT_EQ(r.bus.counters().rejected_range, 2u);
+  r.bus.process(battery(63.0, -40.0, 0), at(1.3));  // counter did not move
+  EXPECT_EQ(r.bus.counters().rejected_stale, 1u);
+  r.bus.process(raw(msgs::BatteryStatus::frame_id, 6), at(1.4));
+  EXPECT_EQ(r.bus.counters().rejected_length, 1u);
+  EXPECT_NEAR(r.bus.samples().battery.value.state_of_charge_pct, 62.5, 0.05);  // the last good one
+  r.bus.update_health(at(4.4));  // 3.4 s old: still within 3.5 s
+  EXPECT_TRUE(r.bus.healthy(fsw::Sensor::kBattery));
+  r.bus.update_health(at(4.6));
+  EXPECT_FALSE(r.bus.healthy(fsw::Sensor::kBattery));
+  fsw::Event e;
+  bool failed = false;
+  while (r.events.pop(e)) failed = failed || (e.id == fsw::EventId::kSensorFailed && e.argument == 7);
+  EXPECT_TRUE(failed);
 }
 
 TEST(BusInput, GnssNeedsPositionAndVelocity) {

@@ -2,7 +2,8 @@
 // sun and field consistent with the epoch and the GNSS position (to 0.5 deg); pointing modes
 // are refused before that; in nadir pointing DupsFireCommand frames go out only when armed
 // and fire-enabled, within the hardware's slots and the pixel power limit; no power (eclipse),
-// no firing and a shortfall event; the drag estimate is Sentman's plate drag in the
+// no firing and a shortfall event; in eclipse the battery's share above its reserve, while
+// BatteryStatus is fresh; the drag estimate is Sentman's plate drag in the
 // Harris-Priester bounds, the impulse owed in eclipse is counted and repaid (capped); a pixel reported failed is never fired again; ground
 // tracking switches to the AGT reference near a target on the ground track; no heap.
 #include "dups_pointing.hpp"
@@ -51,6 +52,7 @@ struct Rig : fsw::testing::ControllerRig {
   Eigen::Quaterniond q_true;
   long step = 0;
   double power_w = 150.0;
+  double battery_pct = NAN;  //!< BatteryStatus at 1 Hz while finite
 
   std::vector<msgs::DupsFireCommand> cycle(bool sun_visible = true) {
     const double t = 0.1 * static_cast<double>(step);
@@ -58,6 +60,7 @@ struct Rig : fsw::testing::ControllerRig {
     magnetometer(q_true.conjugate() * field_i);
     sun(q_true.conjugate() * sun_i, sun_visible ? 1.0 : 0.0, sun_visible);
     array(sun_visible ? power_w : 0.0);
+    if (step % 10 == 0 && std::isfinite(battery_pct)) battery(battery_pct, -20.0);
     if (step % 10 == 0) gnss(r_e, v_e);  // the same fix: a short test, the orbit barely moves
     ++step;
     dups->run(begin(t));
@@ -144,6 +147,46 @@ TEST(DupsPointing, DragEstimateAndTheImpulseOwedInEclipse) {
   r.modes.disarm(0);
   r.cycle(false);
   EXPECT_EQ(r.dups->owed_impulse_n_s(), 0.0);
+}
+
+// In eclipse the DuPS lives on the battery's share (fsw.power: 60 W above a 30 % reserve):
+// never more, nothing at or below the reserve, nothing once BatteryStatus goes stale.
+TEST(DupsPointing, InEclipseTheBatteryShareAboveItsReserve) {
+  Rig r;
+  r.battery_pct = 80.0;
+  for (int k = 0; k < 15; ++k) r.cycle();
+  ASSERT_EQ(r.modes.request(fsw::Mode::kNadirPointing, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+  r.modes.arm();
+  r.modes.fire_enable();
+  const double share = r.config.dups->power.battery_share_w;
+  ASSERT_EQ(share, 60.0);
+  auto power_of = [](const std::vector<msgs::DupsFireCommand>& fs) {
+    double w = 0.0;
+    for (const auto& f : fs) w += f.power_w;
+    return w;
+  };
+  double fired_w = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const double w = power_of(r.cycle(false));
+    EXPECT_LE(w, share + 0.05 * 8) << "cycle " << k;  // DupsFireCommand's 0.02 W steps
+    fired_w = std::max(fired_w, w);
+  }
+  EXPECT_GT(fired_w, 0.0);  // the drag is compensated in eclipse
+  EXPECT_NEAR(r.dups->power_available_w(), share, 1e-12);
+  EXPECT_LT(r.dups->owed_impulse_n_s(), 0.2 * r.dups->drag_estimate_n());  // nothing much owed
+  // At the reserve: nothing for the DuPS.
+  r.battery_pct = 30.0;
+  for (int k = 0; k < 10; ++k) r.cycle(false);
+  for (int k = 0; k < 20; ++k) EXPECT_EQ(power_of(r.cycle(false)), 0.0);
+  EXPECT_EQ(r.dups->power_available_w(), 0.0);
+  // Above it again, then silent: after inputs.max_age_s.battery (3.5 s) nothing either.
+  r.battery_pct = 60.0;
+  for (int k = 0; k < 10; ++k) r.cycle(false);
+  EXPECT_NEAR(r.dups->power_available_w(), share, 1e-12);
+  r.battery_pct = NAN;
+  for (int k = 0; k < 40; ++k) r.cycle(false);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(power_of(r.cycle(false)), 0.0);
+  EXPECT_EQ(r.dups->power_available_w(), 0.0);
 }
 
 TEST(DupsPointing, FailedPixelIsNeverFiredAgain) {

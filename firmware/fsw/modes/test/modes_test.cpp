@@ -15,7 +15,7 @@ namespace {
 
 fsw::BusInputLimits limits() {
   fsw::BusInputLimits l{};
-  l.max_age_s = {0.35, 0.35, 0.35, 0.35, 0.35, 0.35, 2.5};
+  l.max_age_s = {0.35, 0.35, 0.35, 0.35, 0.35, 0.35, 2.5, 3.5};
   l.max_frame_age_s = 0.5;
   l.gyro_max_rate_rad_s = 2.0;
   l.cup_faces = 1;
@@ -25,6 +25,7 @@ fsw::BusInputLimits limits() {
   l.field_max_t = 1e-4;
   l.sun_norm_tolerance = 0.1;
   l.array_max_power_w = 1300;
+  l.battery_max_power_w = 500;
   l.gnss_min_radius_m = 6.4e6;
   l.gnss_max_radius_m = 9.4e6;
   l.gnss_min_speed_m_s = 5000;

@@ -4,6 +4,9 @@
 //    spent equals it within 1e-9 relative, the impulse delivered is T_p m_pixel / mdot_f
 //    (whatever the power), the propellant used is m_pixel;
 //  * duration_s is honoured (the command's own dead-man); re-ignition until spent;
+//  * power: demand_w is the commanded power of the firing pixels (time-weighted within the
+//    step); at a fraction of it every pixel's thrust and flow scale by that fraction, and
+//    the impulse a pixel holds stays T_p m_pixel / mdot_f;
 //  * rejected commands: unknown pixel, power above the limit, no free slot; a failed pixel
 //    produces nothing.
 #include <gtest/gtest.h>
@@ -70,6 +73,45 @@ TEST(DupsGrid, BurnTimeIsPixelMassOverMassFlow) {
   EXPECT_EQ(dups.pixels_spent(), 1u);
   EXPECT_EQ(dups.command(i, p_w, 1.0, 100.0), DupsCommandResult::accepted);
   EXPECT_FALSE(dups.step(100.0, 0.1).firing);  // spent: nothing left to burn
+}
+
+TEST(DupsGrid, DemandIsTheFiringPixelsPowerWithinTheStep) {
+  DupsGrid g(hexsat(0.55));
+  EXPECT_DOUBLE_EQ(g.demand_w(0.0, 0.1), 0.0);
+  ASSERT_EQ(g.command(3, 10.0, 1.0, 0.0), DupsCommandResult::accepted);
+  ASSERT_EQ(g.command(4, 20.0, 0.05, 0.0), DupsCommandResult::accepted);  // half the step
+  EXPECT_NEAR(g.demand_w(0.0, 0.1), 10.0 + 20.0 * 0.5, 1e-12);
+  g.fail_pixel(3);
+  EXPECT_NEAR(g.demand_w(0.0, 0.1), 10.0, 1e-12);  // a failed pixel draws nothing
+}
+
+TEST(DupsGrid, APowerFractionScalesThrustAndFlowAlike) {
+  DupsGrid full(hexsat(0.55)), part(hexsat(0.55));
+  for (DupsGrid* g : {&full, &part}) {
+    ASSERT_EQ(g->command(5, 30.0, 1.0, 0.0), DupsCommandResult::accepted);
+    ASSERT_EQ(g->command(200, 10.0, 1.0, 0.0), DupsCommandResult::accepted);
+  }
+  const ActuatorOutput a = full.step(0.0, 0.1, 1.0);
+  const ActuatorOutput b = part.step(0.0, 0.1, 0.25);
+  EXPECT_NEAR((b.force_body_n - 0.25 * a.force_body_n).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((b.torque_body_n_m - 0.25 * a.torque_body_n_m).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(b.mass_flow_kg_s, 0.25 * a.mass_flow_kg_s, 1e-20);
+  DupsGrid none(hexsat(0.55));
+  ASSERT_EQ(none.command(5, 30.0, 1.0, 0.0), DupsCommandResult::accepted);
+  const ActuatorOutput z = none.step(0.0, 0.1, 0.0);
+  EXPECT_FALSE(z.firing);
+  EXPECT_DOUBLE_EQ(none.pixel_fuel_kg(5), 0.912e-6);
+  EXPECT_DOUBLE_EQ(none.demand_w(0.1, 0.1), 30.0);  // still commanded: fires once powered
+}
+
+TEST(DupsGrid, AtReducedPowerAPixelHoldsTheSameImpulse) {
+  DupsGrid g(hexsat(0.55));
+  ASSERT_EQ(g.command(9, 20.0, 600.0, 0.0), DupsCommandResult::accepted);
+  double impulse_n_s = 0.0;
+  for (int k = 0; k < 6000 && g.pixel_fuel_kg(9) > 0.0; ++k) {
+    impulse_n_s += g.step(0.1 * k, 0.1, 0.5).force_body_n.norm() * 0.1;
+  }
+  EXPECT_NEAR(impulse_n_s, 11.65e-6 * 0.912e-6 / 1.4e-9, 1e-9 * 7.6e-3);
 }
 
 TEST(DupsGrid, DurationIsHonoured) {
