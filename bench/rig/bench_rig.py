@@ -105,8 +105,9 @@ def main():
         print(f"{n:34s} {med:9.0f} {100 * med / raw_med:7.1f} % {med * step_s:12.1f}")
     print(f"\nwhere a step's wall time goes (ms per step, medians; sim_bridge's step_wall_s)")
     print(f"{'loop':34s} " + " ".join(f"{h:>9s}" for h in PHASE_HEADS))
-    print(f"{'raw C++ ping-pong (rig_pingpong)':34s} " + " ".join(f"{'-':>9s}" for _ in range(4)) +
-          f" {1e3 / raw_med:9.2f} {'-':>9s}")
+    # The raw round trip has no plant: its whole step is a wait for the answer.
+    raw_cells = [f"{1e3 / raw_med:9.2f}" if p == "wait_fsw" else f"{'-':>9s}" for p in PHASES]
+    print(f"{'raw C++ ping-pong (rig_pingpong)':34s} " + " ".join(raw_cells))
     for n in names:
         rows = [x for x in phases[n] if x]
         if rows:

@@ -86,15 +86,17 @@ power:
   # The plant's electrical power system (sim_bridge/plant/power/): the DuPS draws from the
   # bus, which the array (Eq. 3) and this battery feed; a firing the bus cannot power runs
   # at the fraction it can. physics.md budgets power as an orbit average (Eqs. 31-32), which
-  # needs a store, but sizes none: every figure here is *assumed*. Sizing: the night at
-  # 250 km (eclipse ~2,150 s, plus the arcs where the zenith-facing array gives little) is
-  # ~2,700 s; the DuPS then needs ~30 W for the drag (0.35 mN / T_p at s = 0.8 m) plus a few
-  # W of attitude control, the avionics 10 W: ~35 Wh a night, a third of this battery.
+  # needs a store, but sizes none: every figure here is *assumed*. Sizing for the largest
+  # plate flown (s = 0.8 m at 250 km, config/scenarios/hexsat_nadir_tracking.yaml): the
+  # night (eclipse ~2,150 s plus the arcs where the zenith-facing array gives little) is
+  # ~2,700 s; the DuPS then needs ~60 W for the drag (0.7 mN / T_p, measured on the rig)
+  # and a few W of attitude control, the avionics 10 W: ~55 Wh a night, a third of this
+  # battery, at under 80 W out of it.
   battery:
-    capacity_wh: 100.0             # *assumed*: eight 18650 Li-ion cells (~13 Wh each)
+    capacity_wh: 150.0             # *assumed*: twelve 18650 Li-ion cells (~13 Wh each)
     initial_state_of_charge: 0.8   # *assumed*
-    max_charge_w: 100.0            # *assumed*: charge regulator, ~C/1
-    max_discharge_w: 80.0          # *assumed*
+    max_charge_w: 150.0            # *assumed*: charge regulator, ~C/1
+    max_discharge_w: 120.0         # *assumed*
     charge_efficiency: 0.95        # *assumed*
     discharge_efficiency: 0.95     # *assumed*
     base_load_w: 10.0              # *assumed*: avionics, always on
@@ -226,9 +228,9 @@ fsw:
     catch_up_time_s: 1800.0               # *assumed*: a third of an orbit
     max_demand_ratio: 3.0                 # *assumed*: at most 3 D (the eclipse is ~0.4 of the orbit)
   power:
-    # What the DuPS may take from the battery (power.battery above: 80 W out at most, 10 W
+    # What the DuPS may take from the battery (power.battery above: 120 W out at most, 10 W
     # of it the avionics'); BatteryStatus at 1 Hz (config/fsw/fsw.yaml inputs.max_age_s).
-    battery_share_w: 60.0                 # *assumed*: 80 W less the avionics and a margin
+    battery_share_w: 90.0                 # *assumed*: the night's drag and attitude (~65 W at s = 0.8 m) and the owed impulse's repayment
     battery_reserve_pct: 30.0             # *assumed*: below, the store is kept for the avionics
   ground_tracking:
     # Active ground tracking (physics.md section 2): the AGT reference while the nearest

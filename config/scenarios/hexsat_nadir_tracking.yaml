@@ -2,7 +2,8 @@
 # Nadir pointing (body z to zenith, an edge into the flow) with the DuPS compensating the
 # drag; later the ground commands active ground tracking of the configured targets. fsw's
 # pixel scheduler turns the controller's torque and the drag force into pixel firings
-# within the array's power. fsw's drag estimate: Sentman on the plate's eight sides in a
+# within the power of the array and the battery (config/missions/hexsat.yaml power.battery,
+# fsw.power). fsw's drag estimate: Sentman on the plate's eight sides in a
 # Harris-Priester atmosphere (config/missions/hexsat.yaml fsw.drag).
 name: hexsat_nadir_tracking
 description: >-
@@ -22,8 +23,8 @@ initial_orbit:
 initial_attitude:
   # *assumed*: released in the Nadir attitude at t = 0 (body x along track, z to zenith,
   # y along the orbit normal; RAAN 0, anomaly 0, i = 51.6 deg) turning with it at the orbital
-  # rate n = 0.0670 deg/s. The DuPS' power is the array's (no battery in the model): from a
-  # tumble with the array away from the Sun the pixels would have nothing to fire with.
+  # rate n = 0.0670 deg/s (*assumed*: the detumble is POGSat's scenario to test; here the
+  # pointing, the drag and the power budget are).
   q_ib_wxyz: [0.232544, 0.667775, 0.232544, 0.667775]
   rate_deg_s: 0.0670
   rate_axis_body: [0.0, 1.0, 0.0]
@@ -82,6 +83,11 @@ criteria:
     check: dups_energy_vs_equations   # Eqs. 33-35 against what the pixels burned
     from_s: 300.0
     rel_tolerance: 0.3
+  - name: power_kept
+    check: total_at_most              # the battery never left a load unpowered (a brown-out)
+    column: power_unmet_j
+    max: 0.0
+    unit: J
   - name: ground_tracking
     check: mode_reached
     mode: GroundTracking

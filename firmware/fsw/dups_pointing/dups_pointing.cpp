@@ -44,10 +44,18 @@ bool DupsPointingController::may_enter(Mode to, ModeReason) noexcept {
   return attitude_.valid() && orbit_.valid();
 }
 
-void DupsPointingController::navigate(const CycleContext& ctx) noexcept {
+DupsPointingController::CycleTime DupsPointingController::cycle_time(const CycleContext& ctx) const noexcept {
+  CycleTime c;
+  c.days_utc = config_.epoch_days_utc + ctx.time_s / navigation::kSecondsPerDay;
+  c.c_ei = navigation::ecef_from_eci(c.days_utc, config_.tt_minus_utc_s);
+  c.sun_i = navigation::sun_direction_eci(c.days_utc + config_.tt_minus_utc_s / navigation::kSecondsPerDay);
+  return c;
+}
+
+void DupsPointingController::navigate(const CycleContext& ctx, const CycleTime& when) noexcept {
   const SensorSamples& s = input_.samples();
-  const double days_utc = config_.epoch_days_utc + ctx.time_s / navigation::kSecondsPerDay;
-  const Eigen::Matrix3d c_ei = navigation::ecef_from_eci(days_utc, config_.tt_minus_utc_s);
+  const double days_utc = when.days_utc;
+  const Eigen::Matrix3d& c_ei = when.c_ei;
   const GnssReading& g = s.gnss.value;
   if (input_.healthy(Sensor::kGnss) && g.position_time_s == ctx.time_s && g.velocity_time_s == ctx.time_s) {
     orbit_.fix(g.position_ecef_m, g.velocity_ecef_m_s, c_ei, ctx.time_s);
@@ -63,7 +71,7 @@ void DupsPointingController::navigate(const CycleContext& ctx) noexcept {
                        input_.healthy(Sensor::kMagnetometer);
   Eigen::Vector3d sun_i = Eigen::Vector3d::Zero(), field_i = Eigen::Vector3d::Zero();
   if (vectors) {
-    sun_i = navigation::sun_direction_eci(days_utc + config_.tt_minus_utc_s / navigation::kSecondsPerDay);
+    sun_i = when.sun_i;
     const Eigen::Vector3d r_e = c_ei * orbit_.position_eci_m();
     field_i = c_ei.transpose() * navigation::field_ecef_t(config_.field, r_e, navigation::decimal_year(days_utc));
   }
@@ -88,12 +96,11 @@ double DupsPointingController::target_anomaly_rad(const GroundTarget& t, const E
   return std::atan2(t_p.cross(r).dot(h), t_p.dot(r));
 }
 
-void DupsPointingController::point(const CycleContext& ctx) noexcept {
+void DupsPointingController::point(const CycleContext& ctx, const CycleTime& when) noexcept {
   const SensorSamples& s = input_.samples();
   const frames::OrbitFrame lvlh = frames::lvlh_from_state(orbit_.position_eci_m(), orbit_.velocity_eci_m_s());
   if (!lvlh.valid) return;
-  const double days_utc = config_.epoch_days_utc + ctx.time_s / navigation::kSecondsPerDay;
-  const Eigen::Matrix3d c_ei = navigation::ecef_from_eci(days_utc, config_.tt_minus_utc_s);
+  const Eigen::Matrix3d& c_ei = when.c_ei;
 
   hexsat_attitude::AttitudeReference ref = hexsat_attitude::nadir_reference(lvlh);
   tracking_ = false;
@@ -125,9 +132,8 @@ void DupsPointingController::point(const CycleContext& ctx) noexcept {
   const Eigen::Vector3d v_hat_b = v_rel_b / speed;
   const OnboardDragConfig& dc = config_.drag;
   const double h_m = navigation::geodetic_altitude_m(c_ei * orbit_.position_eci_m());
-  const Eigen::Vector3d sun_i =
-      navigation::sun_direction_eci(days_utc + config_.tt_minus_utc_s / navigation::kSecondsPerDay);
-  const double rho = harris_priester::density_kg_m3(h_m, orbit_.position_eci_m().normalized(), sun_i, dc.bulge_exponent);
+  const double rho =
+      harris_priester::density_kg_m3(h_m, orbit_.position_eci_m().normalized(), when.sun_i, dc.bulge_exponent);
   const free_molecular_drag::FlowParameters flow = free_molecular_drag::flow_parameters(
       speed, dc.temperature_k, dc.mean_molecular_mass_kg, dc.wall_temperature_k, dc.accommodation);
   const pixel_scheduler::SpacecraftConfig& sc = config_.scheduler.spacecraft;
@@ -188,7 +194,8 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
     }
     scheduler_.set_pixel_fuel_kg(r.pixel, r.fuel_pct / 100.0 * config_.scheduler.spacecraft.pixel_mass_kg);
   }
-  navigate(ctx);
+  const CycleTime when = cycle_time(ctx);
+  navigate(ctx, when);
   last_firings_ = 0;
   tracking_ = false;
   const Mode mode = modes_.mode();
@@ -200,7 +207,7 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
     modes_.force(Mode::kSafe, ModeReason::kAttitudeLost);
     return;
   }
-  point(ctx);
+  point(ctx, when);
 }
 
 PropulsionTelemetry DupsPointingController::propulsion() const noexcept {

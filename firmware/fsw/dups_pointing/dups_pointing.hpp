@@ -121,8 +121,15 @@ class DupsPointingController final : public Component, public ModeListener {
   const pixel_scheduler::PixelScheduler& scheduler() const noexcept { return scheduler_; }
 
  private:
-  void navigate(const CycleContext& ctx) noexcept;
-  void point(const CycleContext& ctx) noexcept;
+  //! The cycle's clock in the frames both steps need, computed once per cycle.
+  struct CycleTime {
+    double days_utc;       //!< [days] since J2000.0 UTC
+    Eigen::Matrix3d c_ei;  //!< ECEF from ECI
+    Eigen::Vector3d sun_i; //!< unit Sun direction, ECI
+  };
+  CycleTime cycle_time(const CycleContext& ctx) const noexcept;
+  void navigate(const CycleContext& ctx, const CycleTime& when) noexcept;
+  void point(const CycleContext& ctx, const CycleTime& when) noexcept;
   //! Signed angle of the satellite past the target in the orbit plane, NaN if off track.
   double target_anomaly_rad(const GroundTarget& t, const Eigen::Matrix3d& c_ei) const noexcept;
 

@@ -149,7 +149,7 @@ TEST(DupsPointing, DragEstimateAndTheImpulseOwedInEclipse) {
   EXPECT_EQ(r.dups->owed_impulse_n_s(), 0.0);
 }
 
-// In eclipse the DuPS lives on the battery's share (fsw.power: 60 W above a 30 % reserve):
+// In eclipse the DuPS lives on the battery's share (fsw.power: 90 W above a 30 % reserve):
 // never more, nothing at or below the reserve, nothing once BatteryStatus goes stale.
 TEST(DupsPointing, InEclipseTheBatteryShareAboveItsReserve) {
   Rig r;
@@ -159,7 +159,7 @@ TEST(DupsPointing, InEclipseTheBatteryShareAboveItsReserve) {
   r.modes.arm();
   r.modes.fire_enable();
   const double share = r.config.dups->power.battery_share_w;
-  ASSERT_EQ(share, 60.0);
+  ASSERT_EQ(share, 90.0);
   auto power_of = [](const std::vector<msgs::DupsFireCommand>& fs) {
     double w = 0.0;
     for (const auto& f : fs) w += f.power_w;

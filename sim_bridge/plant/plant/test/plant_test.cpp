@@ -146,8 +146,8 @@ TEST(Plant, CageInTheLoopSilencesThePlantsMagnetometer) {
   EXPECT_GT(rec.field_eci_t.norm(), 1e-5);  // IGRF at 617 km: 20..50 uT
 }
 
-// HexSat's DuPS on its bus (config/missions/hexsat.yaml power.battery: 80 W out of the
-// store at most, eta_d 0.95, 10 W of avionics). The array is turned away from the Sun so
+// HexSat's DuPS on its bus (config/missions/hexsat.yaml power.battery: 150 Wh, 120 W out
+// of the store at most, eta_d 0.95, 10 W of avionics). The array is turned away from the Sun so
 // that the battery alone feeds the loads: its energy falls by (P_DuPS + P_base) dt / eta_d,
 // and firings beyond what it can give run at the fraction it can.
 PlantConfig hexsat_array_in_the_dark() {
@@ -164,7 +164,7 @@ TEST(Plant, TheBatteryFeedsTheDupsWhenTheArrayGivesNothing) {
   ASSERT_NE(plant.battery(), nullptr);
   ASSERT_DOUBLE_EQ(plant.record().solar_array_power_w, 0.0);
   const double e0 = plant.battery()->energy_j();
-  EXPECT_NEAR(e0, 0.8 * 100.0 * 3600.0, 1e-6);
+  EXPECT_NEAR(e0, 0.8 * 150.0 * 3600.0, 1e-6);
   ASSERT_EQ(plant.command_dups(11, 20.0, 10.0), DupsCommandResult::accepted);
   double impulse_n_s = 0.0;
   for (int k = 0; k < 10; ++k) {
@@ -173,7 +173,7 @@ TEST(Plant, TheBatteryFeedsTheDupsWhenTheArrayGivesNothing) {
     impulse_n_s += plant.last_actuator_output().force_body_n.norm() * 0.1;
   }
   EXPECT_NEAR(plant.battery()->energy_j(), e0 - (20.0 + 10.0) * 1.0 / 0.95, 1e-6);
-  EXPECT_NEAR(impulse_n_s, 11.65e-6 * 20.0 * 1.0, 1e-12);  // full thrust: 20 W < 70 W
+  EXPECT_NEAR(impulse_n_s, 11.65e-6 * 20.0 * 1.0, 1e-12);  // full thrust: 20 W < 110 W
   EXPECT_DOUBLE_EQ(plant.totals().dups_power_limited_s, 0.0);
   EXPECT_LT(plant.record().battery_power_w, 0.0);
 }
@@ -186,11 +186,11 @@ TEST(Plant, FiringsBeyondTheBusRunAtTheFractionItCanGive) {
   plant.sample_sensors();
   const double fuel0 = plant.dups()->fuel_remaining_kg();
   plant.advance();
-  // 700 W commanded, 80 W from the store less 10 W of avionics: each pixel at 10 %.
-  const double fraction = 70.0 / 700.0;
+  // 700 W commanded, 120 W from the store less 10 W of avionics: each pixel at 110/700.
+  const double fraction = 110.0 / 700.0;
   EXPECT_NEAR(plant.last_actuator_output().mass_flow_kg_s, 1.4e-9 * 700.0 * fraction, 1e-18);
-  EXPECT_NEAR(fuel0 - plant.dups()->fuel_remaining_kg(), 1.4e-9 * 70.0 * 0.1, 1e-18);
-  EXPECT_NEAR(plant.battery()->power_w(), -80.0 / 0.95, 1e-9);  // the store pays its loss
+  EXPECT_NEAR(fuel0 - plant.dups()->fuel_remaining_kg(), 1.4e-9 * 110.0 * 0.1, 1e-18);
+  EXPECT_NEAR(plant.battery()->power_w(), -120.0 / 0.95, 1e-9);  // the store pays its loss
   EXPECT_DOUBLE_EQ(plant.totals().dups_power_limited_s, 0.1);
   EXPECT_NEAR(plant.battery()->unmet_j(), 0.0, 1e-9);
 }
