@@ -7,7 +7,7 @@ executive:
   base_rate_hz: 10.0           # base cycle: the plant's step (0.1 s) and the sensors' 10 Hz
   rate_groups:                 # divisor of the base rate; the wiring is app/topology.cpp
     control: 1                 # every cycle: inputs, telecommands, modes, controllers, events
-    housekeeping: 10           # 1 Hz: HkMode, HkCounters, HkCycle, HkPropulsion
+    housekeeping: 10           # 1 Hz: HkMode, HkCounters, HkCycle, HkPropulsion (+ HkPower, HexSat)
   max_frames_per_cycle: 256    # decoded per cycle; more are read, counted and dropped (a
                                # mission's nominal load is 30-50 frames per cycle)
   max_step_gap: 1000           # stepped: a StepTick may skip at most this many steps

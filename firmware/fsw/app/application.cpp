@@ -179,6 +179,19 @@ PropulsionTelemetry Application::propulsion_telemetry() const noexcept {
   return PropulsionTelemetry{};
 }
 
+PowerTelemetry Application::power_telemetry() const noexcept {
+  PowerTelemetry t{};
+  if (!dups_) return t;  // HexSat only: the mission with a battery and a power-limited scheduler
+  const SensorSamples& s = bus_.samples();
+  t.present = true;
+  t.array_power_w = s.array.value.power_w;
+  t.battery_soc_pct = s.battery.value.state_of_charge_pct;
+  t.battery_valid = bus_.healthy(Sensor::kBattery);
+  t.propulsion_power_w = dups_->power_available_w();
+  t.owed_impulse_n_s = dups_->owed_impulse_n_s();
+  return t;
+}
+
 std::uint64_t Application::overruns() const noexcept { return executive_.counters().overruns - overrun_offset_; }
 
 // ---------------------------------------------------------------------------------------

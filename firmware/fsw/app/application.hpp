@@ -70,6 +70,7 @@ class Application final : public HousekeepingSource, public TelecommandHandler {
   ModeTelemetry mode_telemetry(const CycleContext& ctx) const noexcept override;
   CounterTelemetry counter_telemetry() const noexcept override;
   PropulsionTelemetry propulsion_telemetry() const noexcept override;
+  PowerTelemetry power_telemetry() const noexcept override;
   std::uint64_t overruns() const noexcept override;
   // TelecommandHandler
   TcResult execute(const Telecommand& tc) noexcept override;

@@ -61,6 +61,20 @@ void Housekeeping::run(const CycleContext& ctx) noexcept {
                         ? std::min(std::max(std::floor(pt.firing_time_s), 0.0), 4294967295.0)
                         : 0.0;
   send(p);
+
+  const PowerTelemetry pw = source_.power_telemetry();
+  if (!pw.present) return;
+  auto clamped = [](double v, double lo, double hi, double step) {
+    if (!std::isfinite(v)) return lo;
+    return std::round(std::min(std::max(v, lo), hi) / step) * step;
+  };
+  msgs::HkPower w;
+  w.array_power_w = clamped(pw.array_power_w, 0.0, 1300.0, 1.0);
+  w.battery_soc_pct = pct(pw.battery_soc_pct);
+  w.battery_valid = pw.battery_valid ? 1.0 : 0.0;
+  w.propulsion_power_w = clamped(pw.propulsion_power_w, 0.0, 4000.0, 1.0);
+  w.owed_impulse_n_s = clamped(pw.owed_impulse_n_s, 0.0, 65.535, 0.001);
+  send(w);
 }
 
 void EventSender::run(const CycleContext&) noexcept {

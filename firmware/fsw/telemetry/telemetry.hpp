@@ -1,7 +1,8 @@
 // telemetry: fsw's housekeeping and event frames (msgs/pixelrig.dbc, band 0x280-0x3FF).
 //
 //   Housekeeping (rate group "housekeeping", 1 Hz): HkMode, HkCounters, HkCycle,
-//   HkPropulsion, built from what a HousekeepingSource reports (the application gathers
+//   HkPropulsion, and HkPower where the mission reports power (HexSat), built from what a
+//   HousekeepingSource reports (the application gathers
 //   it from the modules) and from the executive's cycle statistics:
 //     HkCycle.cycle_median_us / cycle_max_us  over the cycles since the last HkCycle,
 //     HkCycle.overruns                        since boot (or the last reset), saturating,
@@ -46,12 +47,22 @@ struct PropulsionTelemetry {
   double firing_time_s;  //!< [s] total time commanded on since boot
 };
 
+struct PowerTelemetry {
+  bool present;               //!< the mission reports power (HexSat); false: no HkPower
+  double array_power_w;       //!< [W] last accepted SolarArray power
+  double battery_soc_pct;     //!< [%] last accepted BatteryStatus state of charge
+  bool battery_valid;         //!< BatteryStatus fresh
+  double propulsion_power_w;  //!< [W] what the thruster scheduler was given
+  double owed_impulse_n_s;    //!< [N s] drag impulse owed (HexSat), >= 0
+};
+
 class HousekeepingSource {
  public:
   virtual ~HousekeepingSource() = default;
   virtual ModeTelemetry mode_telemetry(const CycleContext& ctx) const noexcept = 0;
   virtual CounterTelemetry counter_telemetry() const noexcept = 0;
   virtual PropulsionTelemetry propulsion_telemetry() const noexcept = 0;
+  virtual PowerTelemetry power_telemetry() const noexcept = 0;
   //! Overruns since boot or the last counter reset.
   virtual std::uint64_t overruns() const noexcept = 0;
 };

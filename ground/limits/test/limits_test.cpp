@@ -1,5 +1,6 @@
 // Limits from the DBC's PixelrigYellow/Red attributes: levels at and around the bounds of
-// HkPropulsion.fuel_pct (yellow below 20 %, red below 10 %) and the ground link's frame sets.
+// HkPropulsion.fuel_pct (yellow below 20 %, red below 10 %), HkPower.battery_soc_pct (40 %,
+// 30 %) and the ground link's frame sets.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -29,6 +30,14 @@ TEST(Limits, FuelLevels) {
   EXPECT_EQ(level_of(*fuel, 9.9), kRed);
 }
 
+TEST(Limits, BatteryLevels) {
+  const SignalLimit* soc = find("HkPower", "battery_soc_pct");
+  ASSERT_NE(soc, nullptr);
+  EXPECT_EQ(level_of(*soc, 40.0), kWithinLimits);
+  EXPECT_EQ(level_of(*soc, 39.9), kYellow);
+  EXPECT_EQ(level_of(*soc, 29.9), kRed);
+}
+
 TEST(Limits, CheckFrameDecodesAndReportsTheWorst) {
   pixelrig::msgs::HkPropulsion p;
   p.fuel_pct = 15.0;
@@ -47,6 +56,8 @@ TEST(Limits, CheckFrameDecodesAndReportsTheWorst) {
 TEST(Limits, LinkFrameSets) {
   EXPECT_TRUE(is_downlink_frame(0x280));   // TcAck
   EXPECT_TRUE(is_downlink_frame(0x303));   // HkPropulsion
+  EXPECT_TRUE(is_downlink_frame(0x304));   // HkPower
+  EXPECT_FALSE(is_downlink_frame(0x183));  // BatteryStatus: plant -> fsw
   EXPECT_FALSE(is_downlink_frame(0x100));  // GyroRates: plant -> fsw, not telemetry
   EXPECT_FALSE(is_downlink_frame(0x010));  // StepTick: from the plant
   EXPECT_TRUE(is_uplink_frame(0x200));

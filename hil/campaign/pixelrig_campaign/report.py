@@ -101,6 +101,12 @@ def _plots(ctx):
     if hp and hp.t_s:
         tt = np.asarray(hp.t_s) / (3600.0 if unit == "h" else 1.0)
         panel("Propellant as fsw reports it (HkPropulsion, ground store)", "%", [(tt, hp.array("fuel_pct"), "fuel")])
+    hw = ctx.telemetry.get("HkPower")
+    if hw and hw.t_s:
+        tt = np.asarray(hw.t_s) / (3600.0 if unit == "h" else 1.0)
+        panel("Power as fsw reports it (HkPower, ground store)", "W or %",
+              [(tt, hw.array("array_power_w"), "array [W]"), (tt, hw.array("propulsion_power_w"), "DuPS given [W]"),
+               (tt, hw.array("battery_soc_pct"), "battery [%]")])
     t_m, modes = ctx.modes()
     if t_m.size:
         from .monitor import MODE_NAMES

@@ -87,7 +87,11 @@ struct Source final : fsw::HousekeepingSource {
   fsw::PropulsionTelemetry propulsion_telemetry() const noexcept override {
     return {87.654, 0.0, true, 12.7};
   }
+  fsw::PowerTelemetry power_telemetry() const noexcept override {
+    return {power, 312.4, 55.55, true, 90.2, 80.0};
+  }
   std::uint64_t overruns() const noexcept override { return 70000; }
+  bool power = true;
 };
 }  // namespace
 
@@ -101,7 +105,7 @@ TEST(TelemetryHousekeeping, FramesCarryTheSourceWithSaturation) {
   for (std::uint32_t v : {100u, 300u, 200u}) exec.stats().record(v);
   port.queue(fsw::testing::tick(0, 0.0));
   ASSERT_TRUE(exec.run_cycle(nullptr));
-  ASSERT_EQ(port.sent.size(), 5u);  // 4 HK frames, then the StepAck
+  ASSERT_EQ(port.sent.size(), 6u);  // 5 HK frames, then the StepAck
   msgs::HkMode m;
   ASSERT_TRUE(m.unpack(port.sent[0].data.data(), port.sent[0].length));
   EXPECT_EQ(port.sent[0].id, msgs::HkMode::frame_id);
@@ -130,6 +134,28 @@ TEST(TelemetryHousekeeping, FramesCarryTheSourceWithSaturation) {
   EXPECT_NEAR(p.fuel_pct, 87.7, 0.05);
   EXPECT_EQ(p.thruster_on, 1);
   EXPECT_EQ(p.firing_time_s, 12);
+  msgs::HkPower w;
+  ASSERT_EQ(port.sent[4].id, msgs::HkPower::frame_id);
+  ASSERT_TRUE(w.unpack(port.sent[4].data.data(), port.sent[4].length));
+  EXPECT_EQ(w.array_power_w, 312);
+  EXPECT_NEAR(w.battery_soc_pct, 55.6, 0.051);
+  EXPECT_EQ(w.battery_valid, 1);
+  EXPECT_EQ(w.propulsion_power_w, 90);
+  EXPECT_NEAR(w.owed_impulse_n_s, 65.535, 1e-9);  // saturated
+}
+
+TEST(TelemetryHousekeeping, NoPowerFrameWhereTheMissionReportsNone) {
+  FakeTime time;
+  FakePort port(&time);
+  fsw::Executive exec({fsw::ClockKind::kStepped, 10.0, 8, 100, 10, 5}, port, time);
+  Source source;
+  source.power = false;
+  fsw::Housekeeping hk(source, exec);
+  exec.add_group("housekeeping", 10)->add(hk);
+  port.queue(fsw::testing::tick(0, 0.0));
+  ASSERT_TRUE(exec.run_cycle(nullptr));
+  ASSERT_EQ(port.sent.size(), 5u);  // HkMode, HkCounters, HkCycle, HkPropulsion, StepAck
+  for (const auto& f : port.sent) EXPECT_NE(f.id, msgs::HkPower::frame_id);
 }
 
 TEST(TelemetryEvents, SenderKeepsItsBudgetAndAllocatesNothing) {
