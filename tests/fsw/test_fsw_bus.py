@@ -148,6 +148,8 @@ def test_hexsat_mode_transitions(fsw_binary, tmp_path, peer):
         assert not named(got, "DupsFireCommand"), "DuPS fired in safe"
         assert all(m["dipole_x_am2"] == 0 for m in named(got, "MagnetorquerCommand"))
         assert r.last("HkMode", got)["mission"] == MISSION_IDS["hexsat"]
+        power = r.last("HkPower")  # HexSat's power housekeeping: the array as sent, no battery heard
+        assert power["array_power_w"] == 150 and power["battery_valid"] == 0
 
 
 def test_pogsat_mode_transitions(fsw_binary, tmp_path, peer):
@@ -173,6 +175,7 @@ def test_pogsat_mode_transitions(fsw_binary, tmp_path, peer):
         assert mode_change(6, "hall_deorbit", "safe") in r.mode_changes(), fsw.log()
         assert len(named(r.frames, "HallCommand")) == r.k  # one per cycle
         assert not [h for h in named(r.frames, "HallCommand") if h["enable"]]  # never full sun long enough
+        assert named(r.frames, "HkPropulsion") and not named(r.frames, "HkPower")  # HkPower is HexSat's
 
 
 def test_forged_altered_and_replayed_telecommands(fsw_binary, tmp_path, peer):

@@ -51,14 +51,16 @@ struct ControllerRig {
     c.clock = ClockKind::kStepped;
     return c;
   }
-  //! Bus input over the pending frames, health, modes; then the caller runs its controller.
+  //! Bus input over the pending frames (as the executive gathers them: BusInput::run,
+  //! per-cycle queues reset), health, modes; then the caller runs its controller.
   CycleContext begin(double t) {
     const CycleContext c = context(t);
     events.set_time(t);
     output.clear();
-    for (const Frame& f : pending) bus.process(f, c);
+    input.clear();
+    for (const Frame& f : pending) EXPECT_TRUE(input.push(f)) << "more pending frames than a cycle takes";
     pending.clear();
-    bus.update_health(c);
+    bus.run(c);
     modes.run(c);
     ++counter;
     return c;

@@ -33,20 +33,34 @@ double Battery::available_w(double array_w, double dt_s) const {
 }
 
 void Battery::step(double array_w, double load_w, double dt_s) {
+  // Each branch books the limited case separately, so that a step the store covers in
+  // full leaves exactly nothing unmet or shunted (no rounding residue to judge).
   const double net_w = array_w - config_.base_load_w - load_w;
   if (net_w >= 0.0) {
     const double in_w = std::min(net_w, config_.max_charge_w);
-    const double stored_j = std::min(in_w * config_.charge_efficiency * dt_s, config_.capacity_j - energy_j_);
+    const double room_j = config_.capacity_j - energy_j_;
+    double stored_j = in_w * config_.charge_efficiency * dt_s;
+    if (stored_j <= room_j) {
+      shunted_j_ += (net_w - in_w) * dt_s;
+    } else {
+      stored_j = room_j;
+      shunted_j_ += net_w * dt_s - room_j / config_.charge_efficiency;
+    }
     energy_j_ += stored_j;
     power_w_ = stored_j / dt_s;
-    shunted_j_ += net_w * dt_s - stored_j / config_.charge_efficiency;
     return;
   }
-  const double wanted_w = std::min(-net_w, config_.max_discharge_w);
-  const double drawn_j = std::min(wanted_w * dt_s / config_.discharge_efficiency, energy_j_);
+  const double deficit_w = -net_w;
+  const double wanted_w = std::min(deficit_w, config_.max_discharge_w);
+  double drawn_j = wanted_w * dt_s / config_.discharge_efficiency;
+  if (drawn_j <= energy_j_) {
+    unmet_j_ += (deficit_w - wanted_w) * dt_s;
+  } else {
+    drawn_j = energy_j_;
+    unmet_j_ += deficit_w * dt_s - drawn_j * config_.discharge_efficiency;
+  }
   energy_j_ -= drawn_j;
   power_w_ = -drawn_j / dt_s;
-  unmet_j_ += -net_w * dt_s - drawn_j * config_.discharge_efficiency;
 }
 
 }  // namespace pixelrig::plant

@@ -33,7 +33,7 @@ TEST(Battery, DischargingPaysTheLoadsAndItsOwnLoss) {
   // 45 W for 10 s out of the store at eta_d 0.9: 500 J drawn.
   EXPECT_NEAR(b.energy_j(), 18000.0 - 500.0, kJ);
   EXPECT_NEAR(b.power_w(), -50.0, 1e-12);
-  EXPECT_NEAR(b.unmet_j(), 0.0, kJ);
+  EXPECT_EQ(b.unmet_j(), 0.0);
 }
 
 TEST(Battery, DischargeIsLimitedAndTheRestIsUnmet) {
@@ -99,7 +99,7 @@ TEST(Battery, AStepWithinTheAvailablePowerLeavesNothingUnmet) {
     const double array = k < 500 ? 0.0 : 80.0;
     b.step(array, b.available_w(array, dt), dt);
   }
-  EXPECT_NEAR(b.unmet_j(), 0.0, 1e-6);
+  EXPECT_EQ(b.unmet_j(), 0.0);  // exactly: a criterion judges "no load unpowered" by it
   EXPECT_GT(b.energy_j(), 0.0);
 }
 
