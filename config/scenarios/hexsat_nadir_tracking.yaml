@@ -39,19 +39,21 @@ campaign:
     - {at_s: 2.0, command: fire-enable}
     - {at_s: 16110.0, command: set-mode, argument: GroundTracking}   # after three orbits
   full_blocked: >-
-    The full six orbits cannot pass with physics.md's DuPS and this plant, by physics, not by
-    a defect of fsw (measured on the rig, 6000 s from this file, seed 808). Propellant: a
-    pixel holds T_p m_pixel / mdot_f = 7.6 mN s; only the 528 edge pixels push in-plane and
-    only the sides near the flight direction push along it: the along-track impulse stopped
-    at 1.30 N s (t = 4900 s, aft pixels spent) against 4.5 N s of drag per orbit at 250 km;
-    all 1592 pixels hold 12 N s, 2.7 orbits of drag. Power: the plant has no battery and the
-    zenith-facing array gives nothing on the night half of the orbit (Eq. 3), so nothing
-    fires for ~2700 s; Nadir with z to zenith is gravity-gradient unstable in pitch
-    (I_zz = 2 I_xx, e-folding ~490 s) and the error grew to 68 deg before sunrise (regained
-    within ~500 s of it). Drag compensation over [300, 6000] s: 0.23; pointing p95 38 deg.
-    Needs a battery in the plant and fsw (orbit-average power, Eqs. 31-32) and more
-    along-track propellant (or a higher orbit). The short version (the first 10 min, sunlit,
-    propellant to spare) passes and CI runs it.
+    The full six orbits cannot pass with physics.md's DuPS at s = 0.8 m and 250 km: the
+    pixels that push along the flight direction are spent within the first orbit. Measured
+    on the rig with the battery (`./pixelrig campaign run hexsat_nadir_tracking --duration
+    6000`, seed 808): drag compensated 0.85 from t = 300 s until the along-track impulse
+    stopped at 1.32 N s at t = 2217 s, 0.29 over [300, 6000] s, against 3.7 N s of drag per
+    orbit (edge-on, Nadir held). A pixel holds T_p m_pixel / mdot_f = 7.6 mN s; only edge
+    pixels push in-plane, and only the three aft sides forward (264 pixels, 2.0 N s; the
+    rest of their impulse goes to cross-track and yaw); all 528 edge pixels hold 4.0 N s,
+    about one orbit of drag. Power is no longer a limit: the battery (150 Wh, *assumed*)
+    carries the night (lowest 75 %, no load unpowered) and Nadir held through it (p95
+    2.4 deg; once the aft sides are spent the three sides left cannot give a yaw torque
+    without a net force, and the yaw drifts slowly). Several orbits need more forward
+    impulse than the plate carries: a higher orbit (the drag falls ~20 times by 400 km) or
+    more propellant per pixel -- a mission decision, not a defect of fsw. The short version
+    (the first 10 min, sunlit, propellant to spare) passes and CI runs it.
   short:
     duration_s: 600.0
     criteria:

@@ -212,7 +212,9 @@ def receive(bus, n, timeout):
 
 @pytest.mark.parametrize("speed", [1.0, 10.0])
 def test_replay_keeps_the_scaled_spacing_on_the_bus(build_dir, vcan0, tmp_path, speed):
-    gaps = [2 + (i * 7) % 19 for i in range(150)]  # 2..20 ms
+    # 2..20 ms apart, 1.65 s of bus time at any speed (150 frames at 1x, 1500 at 10x): a
+    # replay of 0.17 s would be judged on how long one VM stall (~0.1 s seen) lasts.
+    gaps = [2 + (i * 7) % 19 for i in range(int(150 * speed))]
     synthetic_store(tmp_path / "s", gaps)
     original = list(StoreReader(tmp_path / "s"))
     from pixelrig_ground.player import Player
