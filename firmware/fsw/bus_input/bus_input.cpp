@@ -67,6 +67,14 @@ bool BusInput::stale_by_timestamp(const Frame& f, const CycleContext& ctx) const
 }
 
 template <class T>
+void BusInput::accept(Sample<T>& s, const T& value, double now_s, int counter) noexcept {
+  s.value = value;
+  s.time_s = now_s;
+  s.ever = true;
+  s.counter = counter;
+}
+
+template <class T>
 bool BusInput::stuck(Sample<T>& s, int counter) noexcept {
   if (s.counter >= 0 && counter == s.counter) {
     ++counters_.rejected_stale;
@@ -108,10 +116,7 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       const Eigen::Vector3d w(m.rate_x_rad_s, m.rate_y_rad_s, m.rate_z_rad_s);
       if (!(w.norm() <= limits_.gyro_max_rate_rad_s)) return implausible();
       if (stale_now() || stuck(samples_.gyro, static_cast<int>(m.counter))) return;
-      samples_.gyro.value = w;
-      samples_.gyro.time_s = now;
-      samples_.gyro.ever = true;
-      samples_.gyro.counter = static_cast<int>(m.counter);
+      accept(samples_.gyro, w, now, static_cast<int>(m.counter));
       break;
     }
     case msgs::FaradayCup::frame_id: {
@@ -123,11 +128,7 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       const bool in_range2 = faces < 2 || (i2 >= limits_.cup_min_current_a && i2 <= limits_.cup_max_current_a);
       if (limits_.cup_faces == 0 || faces != limits_.cup_faces || !in_range1 || !in_range2) return implausible();
       if (stale_now() || stuck(samples_.cup, static_cast<int>(m.counter))) return;
-      samples_.cup.value.current_a = {i1, faces > 1 ? i2 : 0.0};
-      samples_.cup.value.faces = faces;
-      samples_.cup.time_s = now;
-      samples_.cup.ever = true;
-      samples_.cup.counter = static_cast<int>(m.counter);
+      accept(samples_.cup, CupReadings{{i1, faces > 1 ? i2 : 0.0}, faces}, now, static_cast<int>(m.counter));
       break;
     }
     case msgs::Magnetometer::frame_id: {
@@ -137,10 +138,7 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       const double n = b.norm();
       if (!(n >= limits_.field_min_t && n <= limits_.field_max_t)) return implausible();
       if (stale_now() || stuck(samples_.field, static_cast<int>(m.counter))) return;
-      samples_.field.value = b;
-      samples_.field.time_s = now;
-      samples_.field.ever = true;
-      samples_.field.counter = static_cast<int>(m.counter);
+      accept(samples_.field, b, now, static_cast<int>(m.counter));
       break;
     }
     case msgs::SunSensor::frame_id: {
@@ -150,12 +148,9 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       const bool valid = m.valid > 0.5;
       if (valid && !(std::abs(s.norm() - 1.0) <= limits_.sun_norm_tolerance)) return implausible();
       if (stale_now() || stuck(samples_.sun, static_cast<int>(m.counter))) return;
-      samples_.sun.value.sun_b = valid ? Eigen::Vector3d(s.normalized()) : Eigen::Vector3d::Zero();
-      samples_.sun.value.visible_fraction = m.visible_fraction;
-      samples_.sun.value.sun_valid = valid;
-      samples_.sun.time_s = now;
-      samples_.sun.ever = true;
-      samples_.sun.counter = static_cast<int>(m.counter);
+      accept(samples_.sun,
+             SunReading{valid ? Eigen::Vector3d(s.normalized()) : Eigen::Vector3d::Zero(), m.visible_fraction, valid},
+             now, static_cast<int>(m.counter));
       break;
     }
     case msgs::SolarArray::frame_id: {
@@ -163,10 +158,7 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       if (!decode(m)) return;
       if (!(m.power_w <= limits_.array_max_power_w)) return implausible();
       if (stale_now() || stuck(samples_.array, static_cast<int>(m.counter))) return;
-      samples_.array.value = {m.power_w, m.voltage_v, m.current_a};
-      samples_.array.time_s = now;
-      samples_.array.ever = true;
-      samples_.array.counter = static_cast<int>(m.counter);
+      accept(samples_.array, ArrayReading{m.power_w, m.voltage_v, m.current_a}, now, static_cast<int>(m.counter));
       break;
     }
     case msgs::BatteryStatus::frame_id: {
@@ -174,10 +166,8 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       if (!decode(m)) return;
       if (!(std::abs(m.power_w) <= limits_.battery_max_power_w)) return implausible();
       if (stale_now() || stuck(samples_.battery, static_cast<int>(m.counter))) return;
-      samples_.battery.value = {m.state_of_charge_pct, m.power_w, m.voltage_v};
-      samples_.battery.time_s = now;
-      samples_.battery.ever = true;
-      samples_.battery.counter = static_cast<int>(m.counter);
+      accept(samples_.battery, BatteryReading{m.state_of_charge_pct, m.power_w, m.voltage_v}, now,
+             static_cast<int>(m.counter));
       break;
     }
     case msgs::GnssPosition::frame_id: {
@@ -239,11 +229,10 @@ void BusInput::process(const Frame& f, const CycleContext& ctx) noexcept {
       msgs::HallStatus m;
       if (!decode(m)) return;
       if (stale_now() || stuck(samples_.hall, static_cast<int>(m.counter))) return;
-      samples_.hall.value = {m.firing > 0.5, static_cast<std::uint8_t>(m.fault), m.anode_propellant_g,
-                             m.cathode_xenon_g};
-      samples_.hall.time_s = now;
-      samples_.hall.ever = true;
-      samples_.hall.counter = static_cast<int>(m.counter);
+      accept(samples_.hall,
+             HallStatusReading{m.firing > 0.5, static_cast<std::uint8_t>(m.fault), m.anode_propellant_g,
+                               m.cathode_xenon_g},
+             now, static_cast<int>(m.counter));
       break;
     }
     case msgs::TcHeader::frame_id: {

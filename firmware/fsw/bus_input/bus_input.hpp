@@ -193,6 +193,9 @@ class BusInput final : public Component {
 
  private:
   bool stale_by_timestamp(const Frame& f, const CycleContext& ctx) const noexcept;
+  //! Stores an accepted sample: its value, the cycle's time and its rolling counter.
+  template <class T>
+  static void accept(Sample<T>& s, const T& value, double now_s, int counter) noexcept;
   //! Counter check: true (and counted) when the counter did not move.
   template <class T>
   bool stuck(Sample<T>& s, int counter) noexcept;
