@@ -77,7 +77,7 @@ criteria:
     check: along_track_impulse_vs_averaged   # T_eff = T0 (1 - cos^2 alpha)/4
     rel_tolerance: 0.35
   - name: stays_in_vat_deorbit
-    check: mode_reached
-    mode: VatDeorbit
-    after_s: 0.0
-    within_s: 10.0
+    check: mode_reached               # from fsw's acceptance of the set-mode (TcAck): the
+    mode: VatDeorbit                  # uplink's wall-clock latency is not fsw's
+    after_telecommand: set-mode
+    within_s: 2.0                     # the next HkMode (1 Hz) and a cycle

@@ -64,10 +64,11 @@ criteria:
     until_s: 100.0
     grace_s: 0.5
   - name: rearmed_after_gyro
-    check: mode_reached
+    check: mode_reached               # from fsw's acceptance of the 100 s set-mode (TcAck)
     mode: VatDeorbit
     after_s: 100.0
-    within_s: 10.0
+    after_telecommand: set-mode
+    within_s: 2.0
   - name: frozen_cup_goes_safe
     check: mode_reached               # the cup's counter stops: stale -> unhealthy -> safe
     mode: Safe

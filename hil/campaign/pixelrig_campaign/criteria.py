@@ -198,11 +198,41 @@ def along_track_impulse_vs_averaged(ctx, c):
         f"T_eff = {t_eff * 1e6:.3f} uN over {t[-1] - t[0]:.0f} s; measured/predicted - 1 = {err * 100:+.1f} %"
 
 
+def _telecommand_accepted_s(ctx, c):
+    """Simulated time of fsw's TcAck accepting the scenario's first telecommand named
+    after_telecommand scheduled at or after after_s (the runner numbers them 1, 2, ... in
+    the order they are sent, which is the scenario's), or None if it never was. Uplink latency is wall-clock time (DDS,
+    the ground link): at 25x real time 0.4 s of it is 10 simulated seconds, so a reaction
+    judged from the command's scheduled at_s would judge the host's load, not fsw."""
+    name = _p(c, "after_telecommand", kind=str)
+    tcs = ctx.scenario.telecommands if ctx.scenario else []
+    not_before = _p(c, "after_s", 0.0)
+    index = next((i for i, t in enumerate(tcs) if t.command == name and t.at_s >= not_before - 1e-9), None)
+    if index is None:
+        raise CriterionError(f"criterion '{c['name']}': after_telecommand: the scenario sends no '{name}' "
+                             f"at or after {not_before:g} s (it sends: "
+                             f"{', '.join(f'{t.command} at {t.at_s:g} s' for t in tcs) or 'nothing'})")
+    acks = ctx.telemetry.get("TcAck")
+    if acks is None or not acks.t_s:
+        return None
+    for t, seq, result in zip(acks.t_s, acks.array("sequence"), acks.array("result")):
+        if int(seq) == index + 1 and int(result) == 0:
+            return float(t)
+    return None
+
+
 def mode_reached(ctx, c):
-    """fsw reports mode (HkMode) within within_s after after_s; optionally stays until until_s."""
+    """fsw reports mode (HkMode) within within_s after after_s (or after fsw accepted the
+    telecommand after_telecommand); optionally stays until until_s."""
     mode = _p(c, "mode", kind=str)
     after = _p(c, "after_s", 0.0)
     within = _p(c, "within_s")
+    if "after_telecommand" in c:
+        accepted = _telecommand_accepted_s(ctx, c)
+        if accepted is None:
+            return math.inf, f"{mode} within {within:g} s of accepting {c['after_telecommand']}", "s", False, \
+                f"fsw never accepted the {c['after_telecommand']} telecommand (no TcAck for it)"
+        after = accepted
     from .monitor import MODE_NAMES
     number = {v: k for k, v in MODE_NAMES.items()}.get(mode)
     if number is None:
@@ -216,6 +246,8 @@ def mode_reached(ctx, c):
     delay = float(t[hit[0]] - after)
     ok = delay <= within
     detail = f"{mode} reported at t = {t[hit[0]]:.1f} s"
+    if "after_telecommand" in c:
+        detail += f", {c['after_telecommand']} accepted at t = {after:.1f} s"
     if "until_s" in c:
         until = _p(c, "until_s")
         stay = (t >= t[hit[0]]) & (t <= until)

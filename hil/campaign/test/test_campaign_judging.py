@@ -1,6 +1,7 @@
 """Scenario loading and the criteria, without a bus: each check on a made-up truth where the
 answer is known, so that a wrong check fails here."""
 import math
+import types
 
 import numpy as np
 import pytest
@@ -112,6 +113,29 @@ def test_mode_reached_and_no_firing_after_it():
     assert not criteria.no_firing_after_mode(ctx_with(tr, modes), {"name": "x", "mode": "Safe", "after_s": 400})[3]
     tr["firing_time_s"] = np.minimum(tr["firing_time_s"], 10.0)  # stopped at t = 200 s
     assert criteria.no_firing_after_mode(ctx_with(tr, modes), {"name": "x", "mode": "Safe", "after_s": 400})[3]
+
+
+def test_mode_reached_after_a_telecommand_counts_from_its_acceptance():
+    from pixelrig_campaign.scenario import Telecommand
+    sc = types.SimpleNamespace(telecommands=[Telecommand(2.0, "set-mode", "VatDeorbit"), Telecommand(2.0, "arm"),
+                                             Telecommand(100.0, "set-mode", "VatDeorbit")])
+    tel = {"HkMode": Series(t_s=[5.0, 9.0, 10.0, 11.0, 104.0, 105.0], values={"mode": [1, 1, 1, 3, 1, 3]}),
+           # set-mode (sequence 1) accepted at 10.2 s after 8 s of uplink latency; a rejected
+           # (result 2) copy of the third earlier, then accepted at 104.5 s
+           "TcAck": Series(t_s=[10.2, 10.4, 103.0, 104.5],
+                           values={"sequence": [1, 2, 3, 3], "result": [0, 0, 2, 0]})}
+    ctx = criteria.Context(spin_down(), tel, {}, {}, sc, ".", {})
+    c = {"name": "x", "mode": "VatDeorbit", "after_telecommand": "set-mode", "within_s": 2.0}
+    r = criteria.mode_reached(ctx, c)
+    assert r[3] and r[0] == pytest.approx(0.8)              # reported at 11.0 s, accepted at 10.2 s
+    # judged from the scheduled time instead, the same run fails on the uplink's latency
+    assert not criteria.mode_reached(ctx, {"name": "x", "mode": "VatDeorbit", "after_s": 0.0, "within_s": 2.0})[3]
+    r = criteria.mode_reached(ctx, dict(c, after_s=50.0))   # the second set-mode, accepted at 104.5 s
+    assert r[3] and r[0] == pytest.approx(0.5)
+    tel["TcAck"] = Series(t_s=[10.4], values={"sequence": [2], "result": [0]})  # set-mode never accepted
+    assert not criteria.mode_reached(ctx, c)[3]
+    with pytest.raises(criteria.CriterionError, match="sends no 'fire-enable'"):
+        criteria.mode_reached(ctx, dict(c, after_telecommand="fire-enable"))
 
 
 def test_propellant_vs_burn_uses_anode_and_cathode_flows():
