@@ -109,12 +109,21 @@ TEST(ScpiDriver, LoopOverScpiFaultsOnHungSupply) {
     eps[static_cast<std::size_t>(k)].port = inst[static_cast<std::size_t>(k)]->port();
     eps[static_cast<std::size_t>(k)].timeout_ms = 100;  // generous: a loaded CI machine
   }
-  ScpiBackend backend(
-      eps, [&] { std::lock_guard<std::mutex> l(mu); return Eigen::Vector3d(model.magnetometer_t()); },
-      [&](double dt) { std::lock_guard<std::mutex> l(mu); model.advance(dt); });
+  const auto magnetometer = [&] { std::lock_guard<std::mutex> l(mu); return Eigen::Vector3d(model.magnetometer_t()); };
+  const auto advance = [&](double dt) { std::lock_guard<std::mutex> l(mu); model.advance(dt); };
   CalibrationResult cal;
   std::string error;
-  ASSERT_TRUE(run_calibration(backend, config.calibration, 24.0, cal, error)) << error;
+  {
+    // Calibration gives up at the first unanswered query, and a loaded CI machine once took
+    // more than 100 ms to answer over loopback: it runs on connections of its own with a
+    // generous timeout. The loop below, whose fault needs supply_timeout_s (0.2 s simulated)
+    // without an answer, keeps the short one.
+    std::array<ScpiEndpoint, 3> patient = eps;
+    for (ScpiEndpoint& e : patient) e.timeout_ms = 2000;
+    ScpiBackend calibration_backend(patient, magnetometer, advance);
+    ASSERT_TRUE(run_calibration(calibration_backend, config.calibration, 24.0, cal, error)) << error;
+  }
+  ScpiBackend backend(eps, magnetometer, advance);
   CageLoop loop(config.loop, cal.gain_t_per_a, backend);
   const Eigen::Vector3d target(30e-6, -40e-6, 20e-6);
   double t = 0.0;
