@@ -82,7 +82,9 @@ fdds::DataWriter* DdsLink::writer(LinkTopic t, std::string& error) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
-  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // The history a restarted recorder reads what it missed from (link_topics.hpp). Volatile
+  // readers are not sent it.
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   link_history(qos.history(), qos.resource_limits());
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   // No data sharing: it would preallocate a shared-memory pool of the whole history per
@@ -94,7 +96,8 @@ fdds::DataWriter* DdsLink::writer(LinkTopic t, std::string& error) {
   return slot;
 }
 
-fdds::DataReader* DdsLink::reader(LinkTopic t, fdds::DataReaderListener* listener, std::string& error) {
+fdds::DataReader* DdsLink::reader(LinkTopic t, fdds::DataReaderListener* listener, std::string& error,
+                                  Durability durability) {
   auto free_slot = std::find(readers_.begin(), readers_.end(), nullptr);
   if (free_slot == readers_.end()) {
     error = "DDS: too many readers";
@@ -104,7 +107,8 @@ fdds::DataReader* DdsLink::reader(LinkTopic t, fdds::DataReaderListener* listene
   if (tp == nullptr) return nullptr;
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.durability().kind =
+      durability == Durability::history ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   link_history(qos.history(), qos.resource_limits());
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   qos.data_sharing().off();

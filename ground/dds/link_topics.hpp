@@ -4,9 +4,14 @@
 //                      when it replays onto DDS, with FLAG_REPLAYED)
 //   pixelrig/uplink    LinkFrame: telecommand frames, put on the bus by ground_link
 //
-// QoS of both: RELIABLE, KEEP_ALL (bounded by kMaxQueuedSamples), VOLATILE. Reliable and
-// keep-all so that no frame is lost between a writer and a matched reader; volatile because
-// the link is live: a reader that joins late gets what comes from then on, as from a radio.
+// QoS of both: RELIABLE, KEEP_ALL (bounded by kMaxQueuedSamples). Reliable and keep-all so
+// that no frame is lost between a writer and a matched reader. Writers are TRANSIENT_LOCAL:
+// they keep their last kMaxQueuedSamples frames (an acknowledged one is dropped only to
+// make room) for a reader that asks for them. Readers are VOLATILE by default: the link is
+// live, a reader that joins late gets what comes from then on, as from a radio (ground_link
+// must never send a telecommand it missed). The recorder's readers ask for the history
+// (Durability::history): a recorder started again after a crash gets what it missed while
+// it was down, and skips what its store already holds (StoreWriter, by link sequence).
 //
 //   DdsLink link;
 //   if (!link.open(options, error)) ...;
@@ -33,6 +38,11 @@
 namespace pixelrig::ground {
 
 enum class LinkTopic : std::uint8_t { downlink, uplink };
+// What a reader asks for when it matches a writer.
+enum class Durability : std::uint8_t {
+  live,     // frames written from its match on (VOLATILE)
+  history,  // also what the writer still holds from before (TRANSIENT_LOCAL)
+};
 
 constexpr const char* topic_name(LinkTopic t) noexcept {
   return t == LinkTopic::downlink ? "pixelrig/downlink" : "pixelrig/uplink";
@@ -56,7 +66,7 @@ class DdsLink {
   // Created on first use; nullptr (and error) on failure. One writer per topic.
   eprosima::fastdds::dds::DataWriter* writer(LinkTopic topic, std::string& error);
   eprosima::fastdds::dds::DataReader* reader(LinkTopic topic, eprosima::fastdds::dds::DataReaderListener* listener,
-                                             std::string& error);
+                                             std::string& error, Durability durability = Durability::live);
 
   int domain() const noexcept { return domain_; }
 

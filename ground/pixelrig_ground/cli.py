@@ -404,8 +404,12 @@ def cmd_show(args):
     decoder = Decoder()
     names = set(args.frame or [])
     shown = 0
+    # Where frames are missing, a line says so, in its place in time (schema.sql, gap).
+    gaps = reader.gaps(reader.sources)
     try:
         for f in reader:
+            while gaps and gaps[0].end_ns <= f.t_ns:
+                print(f"{'':14} -- {gaps.pop(0).describe(first)}")
             d = decoder.decode(f.can_id, f.data, f.is_extended, f.is_remote, f.is_error, f.is_fd)
             if names and d.name not in names:
                 continue
@@ -416,6 +420,8 @@ def cmd_show(args):
             shown += 1
             if args.limit and shown >= args.limit:
                 break
+        for g in gaps:
+            print(f"{'':14} -- {g.describe(first)}")
     except BrokenPipeError:
         return 0
     return report_damage("show", reader.damage)
@@ -432,8 +438,10 @@ def cmd_plot(args):
     try:
         reader, _ = open_store(args)
         progress = Progress("plot")
-        series = collect(reader, args.signal, progress=lambda n: progress(f"{n} frames read"))
-        path = plot_signals(series, args.output, title=args.title or f"pixelrig ground: {Path(args.store).name}")
+        gaps = reader.gaps(reader.sources)
+        series = collect(reader, args.signal, progress=lambda n: progress(f"{n} frames read"), gaps=gaps)
+        path = plot_signals(series, args.output, title=args.title or f"pixelrig ground: {Path(args.store).name}",
+                            gaps=gaps)
     except (PlotError, Exception) as e:
         return fail(f"plot: {e}", 2)
     samples = ", ".join(f"{k}: {len(v[0])}" for k, v in series.items())

@@ -4,6 +4,7 @@ PNG (matplotlib) or HTML (plotly; one self-contained file, no network needed to 
     series = collect(StoreReader(path, start_ns, stop_ns), ["HkPropulsion.fuel_pct"])
     plot_signals(series, "fuel.png")            # or "fuel.html"
 """
+import bisect
 import math
 from pathlib import Path
 
@@ -37,8 +38,11 @@ def resolve_signals(names):
     return out
 
 
-def collect(frames, names, progress=None):
-    """{name: (t_ns list, value list, unit)} of the signals, from an iterable of StoredFrames."""
+def collect(frames, names, progress=None, gaps=()):
+    """{name: (t_ns list, value list, unit)} of the signals, from an iterable of StoredFrames.
+    gaps: the store's Gaps (StoreReader.gaps()); where one ends between two samples of a
+    signal a NaN goes between them, so the line breaks there instead of crossing the gap."""
+    ends = sorted(g.end_ns for g in gaps)
     wanted = resolve_signals(names)
     by_id = {}
     for frame_id, frame, signal, unit in wanted:
@@ -55,8 +59,14 @@ def collect(frames, names, progress=None):
         if d.error:
             continue
         for key, signal in targets:
-            series[key][0].append(f.t_ns)
-            series[key][1].append(d.values[signal])
+            t, v, _ = series[key]
+            if t and ends and math.isfinite(v[-1]):
+                k = bisect.bisect_left(ends, t[-1] + 1)
+                if k < len(ends) and ends[k] <= f.t_ns:
+                    t.append(ends[k])
+                    v.append(math.nan)
+            t.append(f.t_ns)
+            v.append(d.values[signal])
     return series
 
 
@@ -66,15 +76,17 @@ def _limits_of(name):
     return limit_table().get((m.frame_id, signal))
 
 
-def plot_signals(series, path, title="pixelrig ground"):
+def plot_signals(series, path, title="pixelrig ground", gaps=()):
+    """gaps: shaded on every axis (and the lines break there: collect(gaps=...))."""
     path = Path(path)
     t0 = min((t[0] for t, _, _ in series.values() if t), default=None)
     if t0 is None:
         raise PlotError("no samples of these signals in the range")
+    spans = [((t0 if g.start_ns is None else g.start_ns), g.end_ns) for g in gaps]
     if path.suffix.lower() == ".png":
-        _png(series, t0, path, title)
+        _png(series, t0, path, title, spans)
     elif path.suffix.lower() in (".html", ".htm"):
-        _html(series, t0, path, title)
+        _html(series, t0, path, title, spans)
     else:
         raise PlotError(f"{path}: give an output ending in .png or .html")
     return path
@@ -85,7 +97,7 @@ def _start_text(t0):
     return datetime.datetime.fromtimestamp(t0 / 1e9, datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S.%f UTC")
 
 
-def _png(series, t0, path, title):
+def _png(series, t0, path, title, spans):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -94,6 +106,8 @@ def _png(series, t0, path, title):
         ax.plot([(x - t0) / 1e9 for x in t], v, lw=1.0, marker="." if len(t) < 200 else None)
         ax.set_ylabel(f"{name}\n[{unit}]" if unit else name, fontsize=8)
         ax.grid(alpha=0.3)
+        for a, b in spans:
+            ax.axvspan((a - t0) / 1e9, (b - t0) / 1e9, color="grey", alpha=0.25, lw=0)
         lim = _limits_of(name)
         if lim:
             for value, colour, style in ((lim.yellow_low, "goldenrod", "--"), (lim.yellow_high, "goldenrod", "--"),
@@ -107,13 +121,16 @@ def _png(series, t0, path, title):
     plt.close(fig)
 
 
-def _html(series, t0, path, title):
+def _html(series, t0, path, title, spans):
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
     fig = make_subplots(rows=len(series), cols=1, shared_xaxes=True, subplot_titles=list(series))
     for row, (name, (t, v, unit)) in enumerate(series.items(), start=1):
         fig.add_trace(go.Scatter(x=[(x - t0) / 1e9 for x in t], y=v, mode="lines", name=name), row=row, col=1)
         fig.update_yaxes(title_text=unit, row=row, col=1)
+        for a, b in spans:
+            fig.add_vrect(x0=(a - t0) / 1e9, x1=(b - t0) / 1e9, fillcolor="grey", opacity=0.25, line_width=0,
+                          row=row, col=1)
         lim = _limits_of(name)
         if lim:
             for value, colour, dash in ((lim.yellow_low, "goldenrod", "dash"), (lim.yellow_high, "goldenrod", "dash"),

@@ -35,9 +35,10 @@ from .limits import NOT_DECODABLE, WITHIN, limit_table
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "store" / "schema.sql"
 APPLICATION_ID = 1347965511
-SCHEMA_VERSION = 2            # what this module writes (schema.sql)
+SCHEMA_VERSION = 3            # what this module writes (schema.sql)
 OLDEST_READABLE_VERSION = 1   # read: OLDEST_READABLE_VERSION..SCHEMA_VERSION
 DROP_COUNTER_VERSION = 2      # the first version with session.ingest_dropped
+GAP_VERSION = 3               # the first version with the gap table (and link_position)
 DBC_PATH = Path(__file__).resolve().parents[2] / "msgs" / "pixelrig.dbc"
 
 # frame.flags (schema.sql)
@@ -361,6 +362,18 @@ class _Part:
             self.damage.append(Damage(self.path, f"drop counter unreadable ({e})"))
             return None
 
+    def gaps(self):
+        """[Gap] recorded in this part ([] for a part older than the gap table)."""
+        if self.version < GAP_VERSION:
+            return []
+        try:
+            rows = self.db.execute("SELECT source, start_ns, end_ns, missed, why FROM gap ORDER BY end_ns").fetchall()
+        except sqlite3.DatabaseError as e:
+            self.damage.append(Damage(self.path, f"gap table unreadable ({e})"))
+            return []
+        return [Gap(source=self.sources.get(r[0], f"source{r[0]}"), start_ns=r[1] or None, end_ns=r[2],
+                    missed=r[3], why=r[4]) for r in rows]
+
     def _row(self, r):
         return StoredFrame(t_ns=r[1], source=self.sources.get(r[2], f"source{r[2]}"), can_id=r[3], flags=r[4],
                            dlc=r[5], data=bytes(r[6]), limit_level=r[7], origin_ns=r[8] or 0, id=r[0],
@@ -508,6 +521,22 @@ def _plausible(r):
 
 
 @dataclass
+class Gap:
+    """A stretch of time when a source's frames were not all stored (schema.sql, gap): the
+    recorder was down, or a link writer's sequence jumped."""
+    source: str
+    start_ns: object               # receive time of the last frame stored before; None: none
+    end_ns: int                    # ... of the first frame stored after
+    missed: object                 # frames known to be missing; None: unknown
+    why: str
+
+    def describe(self, origin_ns=0):
+        start = "the start" if self.start_ns is None else f"{(self.start_ns - origin_ns) * 1e-9:.6f} s"
+        missed = "an unknown number of frames" if self.missed is None else f"{self.missed} frames"
+        return f"gap in {self.source} from {start} to {(self.end_ns - origin_ns) * 1e-9:.6f} s: {missed} missing ({self.why})"
+
+
+@dataclass
 class IngestDrops:
     frames: int                    # dropped, summed over the parts that count drops
     parts_without_counter: list    # parts of schema version 1 (no counter: unknown there)
@@ -562,6 +591,14 @@ class StoreReader:
         counts = [(p.path, p.ingest_dropped()) for p in self._parts]
         return IngestDrops(frames=sum(n for _, n in counts if n is not None),
                            parts_without_counter=[path for path, n in counts if n is None])
+
+    def gaps(self, sources=None):
+        """[Gap] of every readable part, by end time; only those of the named sources if given,
+        and only those that overlap [start_ns, stop_ns]."""
+        out = [g for p in self._parts for g in p.gaps()
+               if (not sources or g.source in sources) and g.end_ns >= self.start_ns
+               and (g.start_ns is None or g.start_ns <= self.stop_ns)]
+        return sorted(out, key=lambda g: g.end_ns)
 
     def __iter__(self):
         streams = []

@@ -11,7 +11,10 @@
 //                                             a commit: these <frames> (counted since start)
 //                                             are stored and survive kill -9 from now on; <n>
 //                                             frames were dropped before it (ingest queue full)
-//   stopped <frames> dropped=<n>              clean end (SIGINT or SIGTERM)
+//   stopped <frames> dropped=<n> duplicates=<d> gaps=<g>
+//                                             clean end (SIGINT or SIGTERM); <d> link frames
+//                                             the store held already (a writer's history, sent
+//                                             again after a restart), <g> gaps recorded
 // stderr: progress once a second (--progress), drops as they happen (at most a line a
 // second), and errors with their reason.
 //
@@ -130,6 +133,12 @@ class DdsSource : public fdds::DataReaderListener {
       r.size = r.dlc;
       r.data = sample.data();
       r.source = source_;
+      // Who wrote it and its number: the store keeps a frame once however often a writer
+      // sends it (its history, to a recorder started again) and records a jump as a gap.
+      const auto& guid = info.sample_identity.writer_guid();
+      std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), r.link_writer.begin());
+      std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), r.link_writer.begin() + 12);
+      r.link_sequence = sample.link_sequence();
       ++received;
       queue_.push(r);
     }
@@ -266,9 +275,14 @@ int main(int argc, char** argv) {
     }
     downlink = std::make_unique<DdsSource>(queue, writer_store.add_source("dds:downlink"));
     uplink = std::make_unique<DdsSource>(queue, writer_store.add_source("dds:uplink"));
-    fdds::DataReader* down_reader = link->reader(pixelrig::ground::LinkTopic::downlink, downlink.get(), error);
+    // With the writers' history: started again after a crash, the recorder gets what was
+    // written while it was down (the store skips what it holds already).
+    using pixelrig::ground::Durability;
+    fdds::DataReader* down_reader =
+        link->reader(pixelrig::ground::LinkTopic::downlink, downlink.get(), error, Durability::history);
     fdds::DataReader* up_reader =
-        down_reader ? link->reader(pixelrig::ground::LinkTopic::uplink, uplink.get(), error) : nullptr;
+        down_reader ? link->reader(pixelrig::ground::LinkTopic::uplink, uplink.get(), error, Durability::history)
+                    : nullptr;
     if (down_reader == nullptr || up_reader == nullptr) {
       std::fprintf(stderr, "ground_recorder: %s\n", error.c_str());
       return 2;
@@ -358,8 +372,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ground_recorder: %llu frames DROPPED: the store could not keep up (queue full)\n",
                  static_cast<unsigned long long>(queue.dropped()));
   }
-  std::printf("stopped %llu dropped=%llu\n", static_cast<unsigned long long>(writer_store.frames_written()),
-              static_cast<unsigned long long>(queue.dropped()));
+  std::printf("stopped %llu dropped=%llu duplicates=%llu gaps=%llu\n",
+              static_cast<unsigned long long>(writer_store.frames_written()),
+              static_cast<unsigned long long>(queue.dropped()),
+              static_cast<unsigned long long>(writer_store.duplicates_skipped()),
+              static_cast<unsigned long long>(writer_store.gaps_recorded()));
   std::fflush(stdout);
   return rc;
 }

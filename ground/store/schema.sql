@@ -5,11 +5,12 @@
 -- a crash or kill -9 of the writer cannot lose it (WAL; synchronous=FULL also survives a
 -- power cut). Times are integers in ns since 1970 (CLOCK_REALTIME).
 --
--- Versions (PRAGMA user_version): 1 the first; 2 adds session.ingest_dropped. Readers read
+-- Versions (PRAGMA user_version): 1 the first; 2 adds session.ingest_dropped; 3 adds
+-- link_position and gap (a recorder started again after a crash). Readers read
 -- every version up to their own and refuse a newer part, naming the file; writers resume
 -- only a part of their own version (an older part is left as it is and a new part started).
 PRAGMA application_id = 1347965511;   -- 0x50584747 "PXGG": a pixelrig ground store part
-PRAGMA user_version = 2;               -- this schema
+PRAGMA user_version = 3;               -- this schema
 
 CREATE TABLE IF NOT EXISTS meta (
   key TEXT PRIMARY KEY,                -- format, schema, part, created_ns, dbc (text of msgs/pixelrig.dbc)
@@ -48,4 +49,21 @@ CREATE TABLE IF NOT EXISTS limit_violation (   -- each signal out of its yellow/
   signal TEXT NOT NULL,                -- "HkPropulsion.fuel_pct"
   value REAL NOT NULL,                 -- physical value, in the signal's unit
   level INTEGER NOT NULL               -- 1 yellow, 2 red
+);
+CREATE TABLE IF NOT EXISTS link_position (   -- v3: how far each DDS writer's frames are stored
+  source INTEGER NOT NULL REFERENCES source(id),
+  writer TEXT NOT NULL,                -- the writer's DDS GUID (32 hex digits)
+  sequence INTEGER NOT NULL,           -- LinkFrame.link_sequence of its last frame stored
+  t_ns INTEGER NOT NULL,               -- [ns] that frame's receive time
+  PRIMARY KEY (source, writer)
+);                                     -- updated in the transaction of the frames: a recorder
+                                       -- resumed after kill -9 skips what it holds already when
+                                       -- the writer sends its history again (ground/README.md)
+CREATE TABLE IF NOT EXISTS gap (       -- v3: a stretch of time when a source's frames were not
+  id INTEGER PRIMARY KEY,              -- all stored (the recorder was down, a writer skipped)
+  source INTEGER NOT NULL REFERENCES source(id),
+  start_ns INTEGER NOT NULL,           -- [ns] receive time of the last frame stored before; 0: none
+  end_ns INTEGER NOT NULL,             -- [ns] receive time of the first frame stored after
+  missed INTEGER,                      -- frames known to be missing (link sequence); NULL: unknown
+  why TEXT NOT NULL
 );

@@ -22,7 +22,7 @@ namespace pixelrig::ground {
 namespace {
 
 constexpr int kApplicationId = 1347965511;  // schema.sql
-constexpr int kSchemaVersion = 2;           // schema.sql's user_version: what this program writes
+constexpr int kSchemaVersion = 3;           // schema.sql's user_version: what this program writes
 constexpr int kOldestReadableVersion = 1;   // the cursor reads kOldestReadableVersion..kSchemaVersion
 
 std::int64_t now_ns() {
@@ -73,6 +73,26 @@ bool make_directories(const std::string& path, std::string& error) {
 
 std::string sqlite_error(sqlite3* db, const std::string& what, const std::string& path) {
   return path + ": " + what + ": " + (db != nullptr ? sqlite3_errmsg(db) : "out of memory");
+}
+
+std::string hex(const std::array<std::uint8_t, 16>& bytes) {
+  static const char digits[] = "0123456789abcdef";
+  std::string text;
+  for (std::uint8_t b : bytes) {
+    text += digits[b >> 4];
+    text += digits[b & 15];
+  }
+  return text;
+}
+
+bool parse_hex(const std::string& text, std::array<std::uint8_t, 16>& bytes) {
+  if (text.size() != 32) return false;
+  for (std::size_t i = 0; i < 16; ++i) {
+    unsigned value = 0;
+    if (std::sscanf(text.c_str() + 2 * i, "%2x", &value) != 1) return false;
+    bytes[i] = static_cast<std::uint8_t>(value);
+  }
+  return true;
 }
 
 std::int64_t query_int(sqlite3* db, const char* sql, std::int64_t fallback) {
@@ -128,6 +148,7 @@ std::uint16_t StoreWriter::add_source(const std::string& name) {
   }
   source_names_.push_back(name);
   source_ids_.push_back(-1);  // resolved in the part at the first write
+  resume_gap_from_.push_back(0);
   return static_cast<std::uint16_t>(source_names_.size() - 1);
 }
 
@@ -136,10 +157,26 @@ bool StoreWriter::open(const StoreOptions& options, std::string& error) {
   options_ = options;
   frames_written_ = 0;
   ingest_dropped_ = dropped_at_session_start_ = 0;
+  duplicates_skipped_ = gaps_recorded_ = 0;
+  positions_.clear();
+  loaded_positions_.clear();
+  resumed_sources_.clear();
+  std::fill(resume_gap_from_.begin(), resume_gap_from_.end(), 0);
   if (!make_directories(options.directory, error)) return false;
   const std::vector<std::string> parts = store_parts(options.directory);
   int last = 0;
   for (const std::string& p : parts) last = std::max(last, part_index_of(p.substr(p.find_last_of('/') + 1)));
+  // Where the store stands (which link frames it holds, each source's last frame): from the
+  // newest part that holds a frame, whether it is resumed or not (full, damaged, older),
+  // since a roll leaves an empty part behind.
+  for (auto p = parts.rbegin(); p != parts.rend(); ++p) {
+    sqlite3* db = nullptr;
+    const bool opened = sqlite3_open_v2(p->c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK;
+    const bool holds_frames = opened && query_int(db, "SELECT count(*) FROM (SELECT 1 FROM frame LIMIT 1)", 0) > 0;
+    if (holds_frames) load_resume_state(db);
+    sqlite3_close_v2(db);
+    if (holds_frames) break;
+  }
   if (last > 0) {
     const std::string path = options.directory + "/" + part_name(last);
     const bool full = options.roll_bytes > 0 && file_size(path) + file_size(path + "-wal") >= options.roll_bytes;
@@ -152,6 +189,39 @@ bool StoreWriter::open(const StoreOptions& options, std::string& error) {
     }
   }
   return open_part(last + 1, false, error);
+}
+
+void StoreWriter::load_resume_state(sqlite3* db) {
+  // Fails quietly on a damaged or older part (no link_position table): then nothing is
+  // known, every link frame is stored, and the gap of a non-link source is not recorded.
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT s.name, (SELECT f.t_ns FROM frame f WHERE f.source = s.id ORDER BY f.id DESC LIMIT 1) "
+                         "FROM source s",
+                         -1, &stmt, nullptr) == SQLITE_OK) {
+    while (sqlite3_step(stmt) == SQLITE_ROW) {
+      if (sqlite3_column_type(stmt, 1) == SQLITE_NULL) continue;
+      resumed_sources_.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0)),
+                                    sqlite3_column_int64(stmt, 1));
+    }
+  }
+  sqlite3_finalize(stmt);
+  stmt = nullptr;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT s.name, p.writer, p.sequence, p.t_ns FROM link_position p JOIN source s ON s.id = "
+                         "p.source",
+                         -1, &stmt, nullptr) == SQLITE_OK) {
+    while (sqlite3_step(stmt) == SQLITE_ROW) {
+      LoadedPosition p;
+      p.source = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+      const char* writer = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 1));
+      if (writer == nullptr || !parse_hex(writer, p.writer)) continue;
+      p.sequence = static_cast<std::uint64_t>(std::max<std::int64_t>(0, sqlite3_column_int64(stmt, 2)));
+      p.t_ns = sqlite3_column_int64(stmt, 3);
+      loaded_positions_.push_back(p);
+    }
+  }
+  sqlite3_finalize(stmt);
 }
 
 bool StoreWriter::open_part(int index, bool resume, std::string& error) {
@@ -232,11 +302,18 @@ bool StoreWriter::open_part(int index, bool resume, std::string& error) {
       sqlite3_prepare_v2(db_, "INSERT INTO limit_violation(frame, signal, value, level) VALUES (?, ?, ?, ?)", -1,
                          &insert_violation_, nullptr) != SQLITE_OK ||
       sqlite3_prepare_v2(db_, "UPDATE session SET ingest_dropped = ? WHERE id = ?", -1, &update_dropped_, nullptr) !=
-          SQLITE_OK) {
+          SQLITE_OK ||
+      sqlite3_prepare_v2(db_, "INSERT INTO gap(source, start_ns, end_ns, missed, why) VALUES (?, ?, ?, ?, ?)", -1,
+                         &insert_gap_, nullptr) != SQLITE_OK ||
+      sqlite3_prepare_v2(db_,
+                         "INSERT INTO link_position(source, writer, sequence, t_ns) VALUES (?, ?, ?, ?) "
+                         "ON CONFLICT(source, writer) DO UPDATE SET sequence = excluded.sequence, t_ns = excluded.t_ns",
+                         -1, &upsert_position_, nullptr) != SQLITE_OK) {
     error = sqlite_error(db_, "cannot prepare statements", part_path_);
     return false;
   }
   std::fill(source_ids_.begin(), source_ids_.end(), -1);
+  for (LinkPosition& p : positions_) p.dirty = true;  // a new part holds every writer's position
   part_opened_ns_ = now_ns();
   return true;
 }
@@ -245,7 +322,9 @@ void StoreWriter::close_part() {
   sqlite3_finalize(insert_frame_);
   sqlite3_finalize(insert_violation_);
   sqlite3_finalize(update_dropped_);
-  insert_frame_ = insert_violation_ = update_dropped_ = nullptr;
+  sqlite3_finalize(insert_gap_);
+  sqlite3_finalize(upsert_position_);
+  insert_frame_ = insert_violation_ = update_dropped_ = insert_gap_ = upsert_position_ = nullptr;
   if (db_ != nullptr) {
     // Fold the WAL into the database so a closed part is one self-contained file.
     sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
@@ -289,12 +368,42 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
       error = sqlite_error(db_, "cannot add source " + source_names_[i], part_path_);
       return false;
     }
+    // What the store said of this source at open(), now that it has an index.
+    for (const LoadedPosition& p : loaded_positions_) {
+      if (p.source == source_names_[i]) {
+        positions_.push_back({static_cast<std::uint16_t>(i), p.writer, p.sequence, p.t_ns, false});
+      }
+    }
+    for (const auto& [name, last_t_ns] : resumed_sources_) {
+      if (name == source_names_[i]) resume_gap_from_[i] = last_t_ns;
+    }
   }
+  loaded_positions_.clear();
+  resumed_sources_.clear();
   if (!exec("BEGIN", error)) return false;
   std::int64_t frame_id = last_frame_id_;
+  std::size_t stored = 0;
+  const std::uint64_t gaps_before = gaps_recorded_, duplicates_before = duplicates_skipped_;
+  const std::vector<LinkPosition> positions_before = positions_;
+  const std::vector<std::int64_t> resume_gap_before = resume_gap_from_;
+  // A failed transaction leaves the store as it was; so must it leave what we know of it.
+  auto undo = [&] {
+    gaps_recorded_ = gaps_before;
+    duplicates_skipped_ = duplicates_before;
+    positions_ = positions_before;
+    resume_gap_from_ = resume_gap_before;
+  };
   Violation violations[16];
   for (std::size_t i = 0; i < count; ++i) {
     const Record& r = records[i];
+    if (!admit(r, error)) {
+      if (error.empty()) continue;  // stored already
+      std::string rollback_error;
+      exec("ROLLBACK", rollback_error);
+      undo();
+      return false;
+    }
+    ++stored;
     std::size_t violation_count = 0;
     LimitLevel level = kNotDecodable;
     if ((r.flags & (kFlagError | kFlagRemote | kFlagExtended | kFlagFd)) == 0) {
@@ -318,6 +427,7 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
     if (rc != SQLITE_DONE) {
       error = sqlite_error(db_, "cannot insert frame", part_path_);
       exec("ROLLBACK", error);
+      undo();
       return false;
     }
     frame_id = sqlite3_last_insert_rowid(db_);
@@ -341,20 +451,100 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
   if (update_rc != SQLITE_DONE) {
     error = sqlite_error(db_, "cannot update the drop counter", part_path_);
     exec("ROLLBACK", error);
+    undo();
     return false;
+  }
+  // How far each link writer is stored, in the same transaction as its frames.
+  for (LinkPosition& p : positions_) {
+    if (!p.dirty) continue;
+    const std::string writer = hex(p.writer);
+    sqlite3_stmt* sp = upsert_position_;
+    sqlite3_bind_int64(sp, 1, source_ids_[p.source]);
+    sqlite3_bind_text(sp, 2, writer.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int64(sp, 3, static_cast<std::int64_t>(p.sequence));
+    sqlite3_bind_int64(sp, 4, p.t_ns);
+    const int position_rc = sqlite3_step(sp);
+    sqlite3_reset(sp);
+    if (position_rc != SQLITE_DONE) {
+      error = sqlite_error(db_, "cannot update a link position", part_path_);
+      exec("ROLLBACK", error);
+      undo();
+      return false;
+    }
   }
   std::string commit_error;
   if (!exec("COMMIT", commit_error)) {
     error = commit_error;
     exec("ROLLBACK", commit_error);
+    undo();
     return false;
   }
+  for (LinkPosition& p : positions_) p.dirty = false;
   // The last frame's row id, not sqlite3_last_insert_rowid(): a limit violation inserted
   // after the last frame would be that.
   last_frame_id_ = frame_id;
-  frames_written_ += count;
+  frames_written_ += stored;
   ingest_dropped_ = dropped;
   return roll_if_due(error);
+}
+
+bool StoreWriter::admit(const Record& r, std::string& error) {
+  error.clear();
+  if (r.link_sequence == 0) {
+    // Not from a link: whatever the bus carried between the last frame before the restart
+    // and this one is unknown.
+    if (resume_gap_from_[r.source] != 0) {
+      const std::int64_t from = resume_gap_from_[r.source];
+      resume_gap_from_[r.source] = 0;
+      return insert_gap(r.source, from, r.t_ns, -1, "not recorded: the recorder was not running", error);
+    }
+    return true;
+  }
+  resume_gap_from_[r.source] = 0;  // a link source: its writers' sequences say what is missing
+  auto p = std::find_if(positions_.begin(), positions_.end(),
+                        [&](const LinkPosition& q) { return q.source == r.source && q.writer == r.link_writer; });
+  if (p == positions_.end()) {
+    positions_.push_back({r.source, r.link_writer, 0, 0, false});
+    p = positions_.end() - 1;
+    if (r.link_sequence > 1 &&
+        !insert_gap(r.source, 0, r.t_ns, static_cast<std::int64_t>(r.link_sequence - 1),
+                    "a writer's first frames were not received (the recorder joined it late)", error)) {
+      return false;
+    }
+  } else if (r.link_sequence <= p->sequence) {
+    ++duplicates_skipped_;  // the writer's history, sent again to a recorder started again
+    return false;
+  } else if (r.link_sequence > p->sequence + 1 &&
+             !insert_gap(r.source, p->t_ns, r.t_ns, static_cast<std::int64_t>(r.link_sequence - p->sequence - 1),
+                         "the link sequence jumped: frames the writer numbered were never received", error)) {
+    return false;
+  }
+  p->sequence = r.link_sequence;
+  p->t_ns = r.t_ns;
+  p->dirty = true;
+  return true;
+}
+
+bool StoreWriter::insert_gap(std::uint16_t source, std::int64_t start_ns, std::int64_t end_ns, std::int64_t missed,
+                             const char* why, std::string& error) {
+  sqlite3_stmt* s = insert_gap_;
+  sqlite3_bind_int64(s, 1, source_ids_[source]);
+  sqlite3_bind_int64(s, 2, start_ns);
+  sqlite3_bind_int64(s, 3, end_ns);
+  if (missed >= 0) {
+    sqlite3_bind_int64(s, 4, missed);
+  } else {
+    sqlite3_bind_null(s, 4);
+  }
+  sqlite3_bind_text(s, 5, why, -1, SQLITE_STATIC);
+  const int rc = sqlite3_step(s);
+  sqlite3_reset(s);
+  if (rc != SQLITE_DONE) {
+    error = sqlite_error(db_, "cannot record a gap", part_path_);
+    return false;
+  }
+  ++gaps_recorded_;
+  return true;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -10,6 +10,12 @@
 //
 // Schema versions (schema.sql): the writer resumes only a part of its own version; the
 // cursor reads every version up to its own and refuses a newer part, naming the file.
+//
+// A writer started again on a store (a recorder after a crash) knows from the store how far
+// each DDS writer's frames are stored (link_position): a link frame it holds already is
+// skipped (a writer sends its history to a restarted recorder), and where frames are missing
+// it records a gap (the gap table): a link sequence that jumps (missed known), a source
+// that is not a link (missed unknown: the frames the bus carried while nothing recorded).
 #pragma once
 
 #include <array>
@@ -44,6 +50,11 @@ struct Record {
   std::uint8_t dlc = 0;
   std::uint8_t size = 0;        // bytes of data used (0..8: the C++ paths are classic CAN)
   std::array<std::uint8_t, 8> data{};
+  // From a DDS link only: the writer's GUID and LinkFrame.link_sequence (from 1, per writer).
+  // link_sequence 0: not from a link. StoreWriter uses them to store a frame once and to
+  // record a gap where a writer's sequence jumps.
+  std::array<std::uint8_t, 16> link_writer{};
+  std::uint64_t link_sequence = 0;
 };
 
 struct StoreOptions {
@@ -90,8 +101,30 @@ class StoreWriter {
   std::uint64_t frames_written() const noexcept { return frames_written_; }  // since open()
   std::uint64_t ingest_dropped() const noexcept { return ingest_dropped_; }  // committed, since open()
   int part_index() const noexcept { return part_index_; }
+  // Link frames not stored because the store held them already (since open()).
+  std::uint64_t duplicates_skipped() const noexcept { return duplicates_skipped_; }
+  // Rows added to the gap table (since open()).
+  std::uint64_t gaps_recorded() const noexcept { return gaps_recorded_; }
 
  private:
+  struct LinkPosition {
+    std::uint16_t source = 0;                 // index into source_names_
+    std::array<std::uint8_t, 16> writer{};
+    std::uint64_t sequence = 0;               // last stored
+    std::int64_t t_ns = 0;
+    bool dirty = false;                       // to be written in the next transaction
+  };
+  struct LoadedPosition {                     // read from the store at open, by source name
+    std::string source;
+    std::array<std::uint8_t, 16> writer{};
+    std::uint64_t sequence = 0;
+    std::int64_t t_ns = 0;
+  };
+  void load_resume_state(sqlite3* db);
+  // Whether r is stored (false: a duplicate); records a gap first if one ends at r.
+  bool admit(const Record& r, std::string& error);
+  bool insert_gap(std::uint16_t source, std::int64_t start_ns, std::int64_t end_ns, std::int64_t missed,
+                  const char* why, std::string& error);
   bool open_part(int index, bool resume, std::string& error);
   bool roll_if_due(std::string& error);
   void close_part();
@@ -113,6 +146,14 @@ class StoreWriter {
   std::uint64_t ingest_dropped_ = 0;             // last committed, since open()
   std::uint64_t dropped_at_session_start_ = 0;   // ingest_dropped_ when the current part's session began
   std::uint32_t batches_since_size_check_ = 0;
+  sqlite3_stmt* insert_gap_ = nullptr;
+  sqlite3_stmt* upsert_position_ = nullptr;
+  std::vector<LinkPosition> positions_;
+  std::vector<LoadedPosition> loaded_positions_;
+  std::vector<std::pair<std::string, std::int64_t>> resumed_sources_;  // name, last t_ns before the restart
+  std::vector<std::int64_t> resume_gap_from_;  // per source index: last t_ns before the restart; 0: none
+  std::uint64_t duplicates_skipped_ = 0;
+  std::uint64_t gaps_recorded_ = 0;
 };
 
 // A damaged place found by StoreCursor: frames first_id..last_id of a part could not be

@@ -183,3 +183,33 @@ def test_pause_step_seek_and_resume(build_dir, tmp_path):
         link.close()
         player.child.stop()
     assert [g[1][0] for g in rest] == list(range(150, 200))
+
+
+def test_a_recorder_killed_and_started_again_stores_every_frame_once(build_dir, tmp_path):
+    """kill -9 of the recorder mid-stream, frames written while it is down, then a new
+    recorder on the same store: writers keep their history (TRANSIENT_LOCAL) and the new
+    recorder asks for it, so it is sent what it missed and what it held already; the store
+    keeps each frame once (link_position) and records no gap, since none is missing."""
+    store = tmp_path / "store"
+    fid = codec.message("HkCycle").frame_id
+    frames = [(fid, bytes([i % 256, i // 256, 0, 0, 0, 0, 0, 0])) for i in range(300)]
+    first = Recorder(str(store), dds=True, commit_ms=20).start()
+    link = DdsLink(publish="downlink", subscribe=(), wait_match=1)
+    second = None
+    try:
+        link.send(frames[:100])
+        assert first.wait_acked(100, 10), f"acknowledged {first.acked}"
+        first.kill()
+        link.send(frames[100:200])               # nobody records these
+        second = Recorder(str(store), dds=True, commit_ms=20).start()
+        link.send(frames[200:])
+        assert second.wait_acked(200, 20), f"the new recorder acknowledged {second.acked} of the 200 it lacked"
+    finally:
+        link.close()
+        if second:
+            second.stop()
+    assert "duplicates=100 gaps=0" in second.result, second.result
+    reader = StoreReader(store)
+    got = [f.data[0] + 256 * f.data[1] for f in reader]
+    assert sorted(got) == list(range(300)), f"{len(got)} frames, {len(set(got))} distinct"
+    assert reader.gaps() == []

@@ -201,9 +201,9 @@ def test_a_newer_schema_version_is_refused_naming_the_file(tmp_path):
         w.add(frame(1))
     part = store_parts(tmp_path / "s")[0]
     db = sqlite3.connect(part)
-    db.execute("PRAGMA user_version = 3")
+    db.execute("PRAGMA user_version = 4")
     db.close()
-    with pytest.raises(StoreError, match=f"{part}: store schema version 3, this program reads versions 1 to 2"):
+    with pytest.raises(StoreError, match=f"{part}: store schema version 4, this program reads versions 1 to 3"):
         StoreReader(tmp_path / "s")
     with StoreWriter(tmp_path / "s") as w:   # not resumed: a new part beside it
         w.add(frame(2))
@@ -250,3 +250,33 @@ def test_a_bad_argument_is_one_line_naming_it(big_store, tmp_path, verb, args, n
     assert "Traceback" not in r.stderr
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and named.replace("MISSING", str(tmp_path / "no-such-folder")) in lines[0], r.stderr
+
+
+def test_a_recorded_gap_is_shown_in_its_place_and_breaks_a_plotted_line(tmp_path):
+    """The gap table (written by the C++ StoreWriter, tests in store_test.cpp): show prints it
+    between the frames around it, and a plot's line breaks there instead of crossing it."""
+    from pixelrig_ground.plotting import collect
+    from pixelrig_msgs import codec
+    store = tmp_path / "store"
+    fid = codec.message("HkCycle").frame_id
+    with StoreWriter(store, evaluate_limits=False) as w:
+        for i in list(range(10)) + list(range(20, 30)):
+            w.add(StoredFrame(t_ns=T0 + i * 1_000_000, source="vcan0", can_id=fid, flags=0, dlc=8,
+                              data=bytes([i, 0, 0, 0, 0, 0, 0, 0])))
+    part = store_parts(store)[0]
+    with sqlite3.connect(part) as db:
+        db.execute("INSERT INTO gap(source, start_ns, end_ns, missed, why) SELECT id, ?, ?, NULL, ? FROM source",
+                   (T0 + 9_000_000, T0 + 20_000_000, "not recorded: the recorder was not running"))
+    reader = StoreReader(store)
+    [gap] = reader.gaps()
+    assert (gap.source, gap.missed) == ("vcan0", None)
+    r = run_cli("show", store)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    at = next(i for i, line in enumerate(lines) if "-- gap in vcan0" in line)
+    assert "0.009000 s to 0.020000 s: an unknown number of frames missing" in lines[at], lines[at]
+    assert lines[at - 1].split()[0] == "0.009000" and lines[at + 1].split()[0] == "0.020000"
+    series = collect(StoreReader(store), ["HkCycle.cycle_median_us"], gaps=reader.gaps())
+    t, v, _ = series["HkCycle.cycle_median_us"]
+    nan_at = [i for i, x in enumerate(v) if x != x]
+    assert nan_at == [10] and t[10] == T0 + 20_000_000, (nan_at, t[9:12])

@@ -1,6 +1,7 @@
 // The C++ store: what is written reads back in time order across parts; a restart resumes
 // the last part; rolling by size starts new parts; limits are evaluated on the way in; the
-// drop counter is committed with the frames; older schema versions are read, newer refused.
+// drop counter is committed with the frames; older schema versions are read, newer refused;
+// a link frame is stored once however often its writer sends it, and gaps are recorded.
 #include <gtest/gtest.h>
 
 #include <sqlite3.h>
@@ -244,7 +245,7 @@ TEST(Store, AVersion1PartIsReadButNotResumed) {
   ASSERT_EQ(parts.size(), 2u);
   EXPECT_EQ(count(parts[0], "PRAGMA user_version"), 1);
   EXPECT_EQ(count(parts[0], "SELECT count(*) FROM frame"), 1);
-  EXPECT_EQ(count(parts[1], "PRAGMA user_version"), 2);
+  EXPECT_EQ(count(parts[1], "PRAGMA user_version"), 3);
   EXPECT_EQ(count(parts[1], "SELECT ingest_dropped FROM session"), 4);
   StoreCursor c;
   ASSERT_TRUE(c.open(dir, error)) << error;
@@ -256,7 +257,7 @@ TEST(Store, AVersion1PartIsReadButNotResumed) {
 }
 
 TEST(Store, ANewerSchemaVersionIsRefusedNamingTheFile) {
-  const std::string dir = fresh_dir("v3");
+  const std::string dir = fresh_dir("v4");
   std::string error;
   {
     StoreWriter w;
@@ -266,10 +267,10 @@ TEST(Store, ANewerSchemaVersionIsRefusedNamingTheFile) {
     ASSERT_TRUE(w.write(&r, 1, error)) << error;
   }
   const std::string part = pixelrig::ground::store_parts(dir).at(0);
-  run_sql(part, "PRAGMA user_version = 3");
+  run_sql(part, "PRAGMA user_version = 4");
   StoreCursor c;
   EXPECT_FALSE(c.open(dir, error));
-  EXPECT_NE(error.find(part + ": store schema version 3, this program reads versions 1 to 2"), std::string::npos)
+  EXPECT_NE(error.find(part + ": store schema version 4, this program reads versions 1 to 3"), std::string::npos)
       << error;
   StoreWriter w;  // not resumed either: a new part beside it
   ASSERT_TRUE(w.open({dir, 0, 0, false, "today", ""}, error)) << error;
@@ -354,4 +355,131 @@ TEST(Store, DamagedPagesLoseOnlyTheirRowsAndAreReported) {
   }
   EXPECT_EQ(lost, n - readable);
   EXPECT_TRUE(named);
+}
+
+namespace {
+
+Record link_frame(std::int64_t t_ns, std::uint64_t sequence, std::uint8_t writer, std::uint16_t source) {
+  Record r = frame(t_ns, 0x101, static_cast<std::uint8_t>(sequence), source);
+  r.link_writer.fill(0);
+  r.link_writer[0] = writer;
+  r.link_sequence = sequence;
+  return r;
+}
+
+std::vector<Record> link_frames(std::uint64_t first, std::uint64_t last, std::uint8_t writer, std::uint16_t source) {
+  std::vector<Record> out;
+  for (std::uint64_t q = first; q <= last; ++q) out.push_back(link_frame(1000 * static_cast<std::int64_t>(q), q, writer, source));
+  return out;
+}
+
+}  // namespace
+
+// A recorder started again after kill -9 is sent the writer's history (frames 1..60 of
+// which it stored 1..40 before): it stores 41..60 once, and no gap, since none is missing.
+TEST(StoreLink, AWritersHistorySentAgainIsStoredOnce) {
+  const std::string dir = fresh_dir("link_history");
+  std::string error;
+  {
+    StoreWriter w;
+    ASSERT_TRUE(w.open({dir, 0, 0, false, "first", ""}, error)) << error;
+    const auto s = w.add_source("dds:downlink");
+    const auto batch = link_frames(1, 40, 7, s);
+    ASSERT_TRUE(w.write(batch.data(), batch.size(), error)) << error;
+  }  // as after kill -9: the commit is what counts, nothing is done at close
+  StoreWriter w;
+  ASSERT_TRUE(w.open({dir, 0, 0, false, "again", ""}, error)) << error;
+  const auto s = w.add_source("dds:downlink");
+  const auto history = link_frames(1, 60, 7, s);
+  ASSERT_TRUE(w.write(history.data(), 25, error)) << error;  // in two batches: 1..25, 26..60
+  ASSERT_TRUE(w.write(history.data() + 25, history.size() - 25, error)) << error;
+  EXPECT_EQ(w.duplicates_skipped(), 40u);
+  EXPECT_EQ(w.frames_written(), 20u);
+  EXPECT_EQ(w.gaps_recorded(), 0u);
+  w.close();
+  const std::string part = pixelrig::ground::store_parts(dir).at(0);
+  EXPECT_EQ(count(part, "SELECT count(*) FROM frame"), 60);
+  EXPECT_EQ(count(part, "SELECT count(DISTINCT t_ns) FROM frame"), 60);
+  EXPECT_EQ(count(part, "SELECT count(*) FROM gap"), 0);
+  EXPECT_EQ(count(part, "SELECT sequence FROM link_position"), 60);
+}
+
+// Another writer (a second link, or the player) has its own sequence: its frames are not
+// taken for duplicates of the first writer's.
+TEST(StoreLink, EachWriterHasItsOwnSequence) {
+  const std::string dir = fresh_dir("link_writers");
+  std::string error;
+  StoreWriter w;
+  ASSERT_TRUE(w.open({dir, 0, 0, false, "two writers", ""}, error)) << error;
+  const auto s = w.add_source("dds:downlink");
+  auto batch = link_frames(1, 10, 1, s);
+  const auto other = link_frames(1, 10, 2, s);
+  batch.insert(batch.end(), other.begin(), other.end());
+  ASSERT_TRUE(w.write(batch.data(), batch.size(), error)) << error;
+  EXPECT_EQ(w.frames_written(), 20u);
+  EXPECT_EQ(w.duplicates_skipped(), 0u);
+  w.close();
+  EXPECT_EQ(count(pixelrig::ground::store_parts(dir).at(0), "SELECT count(*) FROM link_position"), 2);
+}
+
+// Frames a writer numbered and never delivered (its history overflowed while the recorder
+// was down, or the recorder joined late) are a gap with the count missing.
+TEST(StoreLink, ASequenceThatJumpsIsAGapWithTheFramesMissed) {
+  const std::string dir = fresh_dir("link_gap");
+  std::string error;
+  StoreWriter w;
+  ASSERT_TRUE(w.open({dir, 0, 0, false, "gap", ""}, error)) << error;
+  const auto s = w.add_source("dds:downlink");
+  auto batch = link_frames(5, 10, 1, s);             // joined late: 1..4 never seen
+  const auto after = link_frames(18, 20, 1, s);      // 11..17 missing
+  batch.insert(batch.end(), after.begin(), after.end());
+  ASSERT_TRUE(w.write(batch.data(), batch.size(), error)) << error;
+  EXPECT_EQ(w.gaps_recorded(), 2u);
+  w.close();
+  const std::string part = pixelrig::ground::store_parts(dir).at(0);
+  EXPECT_EQ(count(part, "SELECT missed FROM gap WHERE start_ns = 0"), 4);
+  EXPECT_EQ(count(part, "SELECT missed FROM gap WHERE start_ns = 10000 AND end_ns = 18000"), 7);
+}
+
+// A CAN source has no sequence: a restart is a gap from its last frame to its next one,
+// with the count unknown (what the bus carried meanwhile went unrecorded).
+TEST(StoreLink, ARestartOnACanSourceIsAGapOfUnknownCount) {
+  const std::string dir = fresh_dir("can_gap");
+  std::string error;
+  for (int run = 0; run < 2; ++run) {
+    StoreWriter w;
+    ASSERT_TRUE(w.open({dir, 0, 0, false, "run", ""}, error)) << error;
+    const auto s = w.add_source("vcan0");
+    const Record batch[] = {frame(1000 + 10000 * run, 0x100, 1, s), frame(2000 + 10000 * run, 0x100, 2, s)};
+    ASSERT_TRUE(w.write(batch, 2, error)) << error;
+    EXPECT_EQ(w.gaps_recorded(), run == 0 ? 0u : 1u);
+  }
+  const std::string part = pixelrig::ground::store_parts(dir).at(0);
+  EXPECT_EQ(count(part, "SELECT count(*) FROM gap WHERE start_ns = 2000 AND end_ns = 11000 AND missed IS NULL"), 1);
+}
+
+// The positions go with the store into each new part: a writer's history sent again after
+// a roll, or to a recorder that starts a new part because the last is full, is still
+// stored once.
+TEST(StoreLink, PositionsCarryIntoANewPart) {
+  const std::string dir = fresh_dir("link_roll");
+  std::string error;
+  {
+    StoreWriter w;
+    ASSERT_TRUE(w.open({dir, 16 * 1024, 0, false, "roll", ""}, error)) << error;
+    const auto s = w.add_source("dds:downlink");
+    for (std::uint64_t first = 1; first <= 400; first += 50) {
+      const auto batch = link_frames(first, first + 49, 3, s);
+      ASSERT_TRUE(w.write(batch.data(), batch.size(), error)) << error;
+    }
+    EXPECT_GE(w.part_index(), 2);
+  }
+  StoreWriter w;  // the last part may be full: a new one, which must still know 1..400
+  ASSERT_TRUE(w.open({dir, 16 * 1024, 0, false, "again", ""}, error)) << error;
+  const auto s = w.add_source("dds:downlink");
+  const auto history = link_frames(301, 420, 3, s);
+  ASSERT_TRUE(w.write(history.data(), history.size(), error)) << error;
+  EXPECT_EQ(w.duplicates_skipped(), 100u);
+  EXPECT_EQ(w.frames_written(), 20u);
+  EXPECT_EQ(w.gaps_recorded(), 0u);
 }
