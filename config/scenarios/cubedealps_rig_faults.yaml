@@ -11,12 +11,14 @@
 # on the gyro and the cup (which vat_deorbit needs) three in a row are a 1e-6 chance per
 # frame, so fsw flies on; at 10 % they are a 1e-3 chance (0.6 times a minute), so the 10 %
 # window is on sensors vat_deorbit does not need. The plant counts a run's losses per
-# sensor, so each window is judged on a sensor of its own. Every downlink frame the bus
-# carried must be in the ground store (the runner's check).
+# sensor, so each window is judged on a sensor of its own. The ground recorder is killed at
+# 200 s and started again on its store 1 s later: the link's writer keeps its history and
+# the new recorder is sent it, so every downlink frame the bus carried must still be in the
+# ground store (the runner's check; ground/README.md, "A recorder started again").
 name: cubedealps_rig_faults
 description: >-
   Cube-de-ALPS 1-F with the rig failing: fsw killed (SIGKILL) and restarted mid-flight,
-  twice, a replay of a recorded telecommand after the restart, and 1 % then 10 % of
+  twice, the ground recorder once, a replay of a recorded telecommand after the restart, and 1 % then 10 % of
   sensor frames lost for a minute each; fsw comes back in Safe with its
   sequence window, flies on through the losses, and the loop goes on without a step lost.
 mission: cubedealps
@@ -52,6 +54,7 @@ campaign:
   rig_faults:
     - {at_s: 60.0, restart: fsw, down_s: 2.0}
     - {at_s: 170.0, restart: fsw, down_s: 1.0}          # while it flies VatDeorbit
+    - {at_s: 200.0, restart: ground_recorder, down_s: 1.0}   # last: a restart costs the runner seconds
   short: {duration_s: 230.0}          # the whole scenario is short
 criteria:
   - name: flying_before_the_restart
@@ -109,7 +112,7 @@ criteria:
     counter: sensor_faults.sun_sensor.lost    # 36 is 4 sd below
     min: 36
   - name: rig_parts_back
-    check: rig_faults_survived        # both injected; the loop stepped on after each
+    check: rig_faults_survived        # all three injected; the loop stepped on after each
     max_recover_s: 30.0
   - name: no_firing_far_outside_cone
     check: total_at_most

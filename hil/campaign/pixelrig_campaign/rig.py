@@ -248,7 +248,8 @@ class Rig:
 
     def restart(self, name, ready_timeout_s=None):
         """Starts a killed part again with its own command line; its log is a new file
-        (<name>.restart<N>.log). fsw is back when it says 'fsw: ready'."""
+        (<name>.restart<N>.log). fsw is back when it says 'fsw: ready', the recorder when it
+        says 'ready part=' (its store resumed, its DDS readers created)."""
         old = self._killed.pop(name)
         n = sum(1 for c in self.restarted if c.name == name) + 1
         c = Child(name, old.argv, self.logs / f"{name}.restart{n}.log", self.env, self.run.path,
@@ -257,6 +258,8 @@ class Rig:
         self.restarted.append(c)
         if name == "fsw":
             wait_log(c, "fsw: ready", ready_timeout_s or getattr(self, "fsw_ready_timeout_s", 60))
+        elif name == "ground_recorder":   # its store resumed and its readers up: it is sent the history
+            wait_log(c, "ready part=", ready_timeout_s or 60)
         return c
 
     def check(self):
