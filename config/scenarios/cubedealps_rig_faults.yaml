@@ -12,7 +12,7 @@
 # frame, so fsw flies on; at 10 % they are a 1e-3 chance (0.6 times a minute), so the 10 %
 # window is on sensors vat_deorbit does not need. The plant counts a run's losses per
 # sensor, so each window is judged on a sensor of its own. The ground recorder is killed at
-# 200 s and started again on its store 1 s later: the link's writer keeps its history and
+# 120 s and started again on its store 1 s later: the link's writer keeps its history and
 # the new recorder is sent it, so every downlink frame the bus carried must still be in the
 # ground store (the runner's check; ground/README.md, "A recorder started again").
 name: cubedealps_rig_faults
@@ -53,8 +53,8 @@ campaign:
     - {at_s: 90.0, command: fire-enable}
   rig_faults:
     - {at_s: 60.0, restart: fsw, down_s: 2.0}
+    - {at_s: 120.0, restart: ground_recorder, down_s: 1.0}   # the plant runs on meanwhile
     - {at_s: 170.0, restart: fsw, down_s: 1.0}          # while it flies VatDeorbit
-    - {at_s: 200.0, restart: ground_recorder, down_s: 1.0}   # last: a restart costs the runner seconds
   short: {duration_s: 230.0}          # the whole scenario is short
 criteria:
   - name: flying_before_the_restart

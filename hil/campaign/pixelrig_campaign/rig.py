@@ -246,21 +246,28 @@ class Rig:
         self._killed[name] = child
         return rc
 
-    def restart(self, name, ready_timeout_s=None):
+    # What a part says once it is up (in its log).
+    READY_LINES = {"fsw": "fsw: ready", "ground_recorder": "ready part="}
+
+    def restart(self, name, ready_timeout_s=None, wait=True):
         """Starts a killed part again with its own command line; its log is a new file
-        (<name>.restart<N>.log). fsw is back when it says 'fsw: ready', the recorder when it
-        says 'ready part=' (its store resumed, its DDS readers created)."""
+        (<name>.restart<N>.log). wait: until it says its ready line (READY_LINES; fsw: 'fsw:
+        ready', the recorder 'ready part=': its store resumed, its DDS readers created);
+        else ready() says when it has."""
         old = self._killed.pop(name)
         n = sum(1 for c in self.restarted if c.name == name) + 1
         c = Child(name, old.argv, self.logs / f"{name}.restart{n}.log", self.env, self.run.path,
                   stdout_path=None, stdin_pipe=old.proc.stdin is not None)
         self.children.append(c)
         self.restarted.append(c)
-        if name == "fsw":
-            wait_log(c, "fsw: ready", ready_timeout_s or getattr(self, "fsw_ready_timeout_s", 60))
-        elif name == "ground_recorder":   # its store resumed and its readers up: it is sent the history
-            wait_log(c, "ready part=", ready_timeout_s or 60)
+        if wait and name in self.READY_LINES:
+            wait_log(c, self.READY_LINES[name], ready_timeout_s or getattr(self, "fsw_ready_timeout_s", 60))
         return c
+
+    def ready(self, child):
+        """Whether a restarted part has said its ready line (a part without one: at once)."""
+        line = self.READY_LINES.get(child.name)
+        return line is None or line in Path(child.log_path).read_text(errors="replace")
 
     def check(self):
         """None while running; sim_bridge's exit status once it has finished. Raises RigError

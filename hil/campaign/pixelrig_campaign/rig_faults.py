@@ -7,9 +7,11 @@ What is recorded, per fault, in the run folder's rig_faults.json (judged by the
 rig_faults_survived criterion, shown in the report):
   killed_at_s, killed_at_step   the simulated time and step the plant was in at the kill
   down_wall_s                   wall time between the kill and the start again
-  ready_wall_s                  from the kill until the part was up again (fsw: 'fsw: ready')
-  recovered_wall_s              from the kill until the plant stepped past the step it was
-                                killed in (the loop goes on), None if it never did
+  ready_wall_s                  from the kill until the part was up again (its ready line:
+                                fsw 'fsw: ready', the recorder 'ready part=')
+  recovered_wall_s              from the kill until it was up again and the plant had stepped
+                                past the step it was killed in (the loop goes on), None if
+                                that never happened
   exit_status                   what the kill returned (-9)
 
 While fsw is down the plant holds its step and sends it again every step_resend_s
@@ -19,8 +21,21 @@ import json
 import time
 
 
+class _Active:
+    """One injected fault until its part is back: down, starting, then recovering."""
+
+    def __init__(self, fault, record, killed):
+        self.fault, self.record, self.killed = fault, record, killed
+        self.child = None
+        self.phase = "down"
+
+
 class RigFaults:
-    """Injects the scenario's rig faults into a running Rig, one at a time, from the run loop."""
+    """Injects the scenario's rig faults into a running Rig from the run loop, which it never
+    holds up for a part that does not hold the plant: the plant runs on while the recorder
+    starts again (seconds of wall time, a minute of flight at the VM's 25x), so faults of
+    different parts overlap; faults of one part are injected in order, each once the part
+    is back from the one before."""
 
     def __init__(self, faults, rig, monitor, path, progress=None):
         self.pending = list(faults)          # [scenario.RigFault], by at_s
@@ -29,41 +44,48 @@ class RigFaults:
         self.path = path
         self.progress = progress or (lambda text: None)
         self.records = []
-        self._down = None                    # (fault, record, kill wall time) while the part is down
-        self._recovering = None              # (record, kill wall time) until the plant steps on
+        self._active = []                    # [_Active]: parts not yet back
 
     def poll(self):
-        """Called from the run loop: kills, restarts, and watches the recovery."""
+        """Called from the run loop: kills, restarts, and watches the recoveries."""
         now = time.monotonic()
-        if self._recovering:
-            record, killed = self._recovering
-            if self.monitor.step > record["killed_at_step"]:
-                record["recovered_wall_s"] = round(now - killed, 3)
-                self.progress(f"{record['part']} killed at t = {record['killed_at_s']:.1f} s: the loop goes on, "
-                              f"{record['recovered_wall_s']:.2f} s of wall time after the kill")
-                self._recovering = None
-                self._write()
-            return
-        if self._down:
-            fault, record, killed = self._down
-            if now - killed < fault.down_s:
+        for active in list(self._active):
+            self._advance(active, now)
+        while self.pending and self.monitor.sim_time_s >= self.pending[0].at_s:
+            if any(a.fault.restart == self.pending[0].restart for a in self._active):
+                break                        # that part is not back yet: in order
+            self._inject(self.pending.pop(0), now)
+
+    def _inject(self, fault, now):
+        record = {"part": fault.restart, "at_s": fault.at_s, "killed_at_s": self.monitor.sim_time_s,
+                  "killed_at_step": self.monitor.step, "down_wall_s": fault.down_s,
+                  "ready_wall_s": None, "recovered_wall_s": None}
+        record["exit_status"] = self.rig.kill(fault.restart)
+        self.records.append(record)
+        self.progress(f"{fault.describe()}: killed at t = {record['killed_at_s']:.1f} s, step {record['killed_at_step']}")
+        self._active.append(_Active(fault, record, now))
+        self._write()
+
+    def _advance(self, a, now):
+        record = a.record
+        if a.phase == "down":
+            if now - a.killed < a.fault.down_s:
                 return
-            self.rig.restart(fault.restart)
-            record["ready_wall_s"] = round(time.monotonic() - killed, 3)
-            self.progress(f"{fault.restart} started again ({record['ready_wall_s']:.2f} s after the kill)")
-            self._down = None
-            self._recovering = (record, killed)
+            # fsw holds the plant while it is down: waiting for it holds nothing else up.
+            a.child = self.rig.restart(a.fault.restart, wait=a.fault.restart == "fsw")
+            a.phase = "starting"
+            self.progress(f"{a.fault.restart} started again ({time.monotonic() - a.killed:.2f} s after the kill)")
+        if a.phase == "starting":
+            if not self.rig.ready(a.child):
+                return
+            record["ready_wall_s"] = round(time.monotonic() - a.killed, 3)
+            a.phase = "recovering"
             self._write()
-            return
-        if self.pending and self.monitor.sim_time_s >= self.pending[0].at_s:
-            fault = self.pending.pop(0)
-            record = {"part": fault.restart, "at_s": fault.at_s, "killed_at_s": self.monitor.sim_time_s,
-                      "killed_at_step": self.monitor.step, "down_wall_s": fault.down_s,
-                      "ready_wall_s": None, "recovered_wall_s": None}
-            record["exit_status"] = self.rig.kill(fault.restart)
-            self.records.append(record)
-            self.progress(f"{fault.describe()}: killed at t = {record['killed_at_s']:.1f} s, step {record['killed_at_step']}")
-            self._down = (fault, record, time.monotonic())
+        if a.phase == "recovering" and self.monitor.step > record["killed_at_step"]:
+            record["recovered_wall_s"] = round(time.monotonic() - a.killed, 3)
+            self.progress(f"{record['part']} killed at t = {record['killed_at_s']:.1f} s: back and the loop goes on, "
+                          f"{record['recovered_wall_s']:.2f} s of wall time after the kill")
+            self._active.remove(a)
             self._write()
 
     def finish(self, why):

@@ -17,8 +17,13 @@ class FakeRig:
         self.calls.append(("kill", name))
         return -9
 
-    def restart(self, name):
+    def restart(self, name, wait=True):
         self.calls.append(("restart", name))
+        self.up = wait
+        return name
+
+    def ready(self, child):
+        return self.up
 
 
 class FakeMonitor:
@@ -68,3 +73,29 @@ def test_a_part_that_never_comes_back_is_recorded_with_why(clock, tmp_path):
     f.finish("the flight ended first")
     (r,) = json.loads((tmp_path / "rig_faults.json").read_text())
     assert r["recovered_wall_s"] is None and r["why"] == "the flight ended first"
+
+
+def test_the_plant_runs_on_while_the_recorder_starts_and_another_part_can_fail_meanwhile(clock, tmp_path):
+    """The recorder does not hold the plant: the runner does not wait for it (a minute of
+    flight in the VM), so a fault of fsw due meanwhile is injected at its time."""
+    rig, mon = FakeRig(), FakeMonitor()
+    f = rig_faults.RigFaults([RigFault(100.0, "ground_recorder", 1.0), RigFault(110.0, "fsw", 1.0)], rig, mon,
+                             tmp_path / "rig_faults.json")
+    mon.sim_time_s, mon.step = 100.0, 1000
+    f.poll()
+    clock[0] += 1.0
+    mon.sim_time_s, mon.step = 105.0, 1050
+    f.poll()
+    assert rig.calls == [("kill", "ground_recorder"), ("restart", "ground_recorder")] and not rig.up
+    assert f.records[0]["ready_wall_s"] is None, "ready before its ready line"
+    mon.sim_time_s, mon.step = 110.0, 1100
+    f.poll()
+    assert rig.calls[-1] == ("kill", "fsw"), "the fsw fault waited for the recorder"
+    rig.up = True
+    clock[0] += 1.5
+    f.poll()                                        # the recorder is up; fsw restarted (waited for)
+    assert f.records[0]["ready_wall_s"] == pytest.approx(2.5)
+    assert f.records[0]["recovered_wall_s"] == pytest.approx(2.5)
+    mon.step = 1101
+    f.poll()
+    assert f.records[1]["recovered_wall_s"] == pytest.approx(1.5)
