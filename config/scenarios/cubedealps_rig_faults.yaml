@@ -14,16 +14,19 @@
 # sensor, so each window is judged on a sensor of its own. The ground recorder is killed at
 # 120 s and started again on its store 1 s later: the link's writer keeps its history and
 # the new recorder is sent it, so every downlink frame the bus carried must still be in the
-# ground store (the runner's check; ground/README.md, "A recorder started again").
+# ground store (the runner's check; ground/README.md, "A recorder started again"). The
+# ground link is killed at 210 s: what the bus carries until it is back never reaches the
+# ground; the store records that as a gap, and the runner's check excuses exactly the
+# frames on the bus inside it (the telemetry criteria end at 205 s).
 name: cubedealps_rig_faults
 description: >-
   Cube-de-ALPS 1-F with the rig failing: fsw killed (SIGKILL) and restarted mid-flight,
-  twice, the ground recorder once, a replay of a recorded telecommand after the restart, and 1 % then 10 % of
+  twice, the ground recorder and the ground link once each, a replay of a recorded telecommand after the restart, and 1 % then 10 % of
   sensor frames lost for a minute each; fsw comes back in Safe with its
   sequence window, flies on through the losses, and the loop goes on without a step lost.
 mission: cubedealps
 epoch_utc: "2014-12-01T00:00:00Z"
-duration_s: 230.0
+duration_s: 300.0
 step_s: 0.1
 seed: 11
 initial_orbit: {altitude_km: 617.0, inclination_deg: 97.8}
@@ -55,7 +58,8 @@ campaign:
     - {at_s: 60.0, restart: fsw, down_s: 2.0}
     - {at_s: 120.0, restart: ground_recorder, down_s: 1.0}   # the plant runs on meanwhile
     - {at_s: 170.0, restart: fsw, down_s: 1.0}          # while it flies VatDeorbit
-  short: {duration_s: 230.0}          # the whole scenario is short
+    - {at_s: 210.0, restart: ground_link, down_s: 1.0}   # the ground sees nothing for a while
+  short: {duration_s: 300.0}          # the whole scenario is short
 criteria:
   - name: flying_before_the_restart
     check: mode_reached
@@ -89,15 +93,17 @@ criteria:
     within_s: 2.0
     until_s: 170.0                    # through the 10 % loss of [100, 160] s
   - name: back_in_safe_after_the_second_restart
-    check: mode_reached               # killed while firing: safe again, to the end
-    mode: Safe
+    check: mode_reached               # killed while firing: safe again, until the ground
+    mode: Safe                        # link is killed (no telemetry while it is down)
     after_s: 170.0
     within_s: 8.0                     # as above: 2.3 s measured
+    until_s: 205.0
   - name: nothing_fires_after_the_second_restart
     check: no_firing_after_mode
     mode: Safe
     after_s: 170.0
     grace_s: 0.5
+    until_s: 205.0
   - name: firing_goes_on
     check: total_at_least             # in the cone before 60 s and in [90, 170] s
     column: firing_time_s
@@ -112,7 +118,7 @@ criteria:
     counter: sensor_faults.sun_sensor.lost    # 36 is 4 sd below
     min: 36
   - name: rig_parts_back
-    check: rig_faults_survived        # all three injected; the loop stepped on after each
+    check: rig_faults_survived        # all four injected; each part back, the loop stepped on
     max_recover_s: 30.0
   - name: no_firing_far_outside_cone
     check: total_at_most

@@ -229,7 +229,10 @@ int main(int argc, char** argv) {
   std::uint64_t down = 0, sequence = 0, lost_down = 0;
   pixelrig::ground::LinkFrame sample;
   auto publish = [&](const sc::Frame& f) {
-    pixelrig::ground::fill_link_frame(sample, f.id, f.length, f.data.data(), f.timestamp_ns, ++sequence, 0);
+    // The first frame says the link has (re)started: a recorder that held frames of an
+    // earlier link records a gap there, since what the bus carried meanwhile never reached us.
+    const std::uint32_t flags = sequence == 0 ? pixelrig::ground::FLAG_LINK_STARTED : 0u;
+    pixelrig::ground::fill_link_frame(sample, f.id, f.length, f.data.data(), f.timestamp_ns, ++sequence, flags);
     if (downlink->write(&sample)) {
       ++down;
     } else {

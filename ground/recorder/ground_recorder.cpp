@@ -139,6 +139,7 @@ class DdsSource : public fdds::DataReaderListener {
       std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), r.link_writer.begin());
       std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), r.link_writer.begin() + 12);
       r.link_sequence = sample.link_sequence();
+      r.link_started = (sample.flags() & pixelrig::ground::FLAG_LINK_STARTED) != 0;
       ++received;
       queue_.push(r);
     }

@@ -149,6 +149,7 @@ std::uint16_t StoreWriter::add_source(const std::string& name) {
   source_names_.push_back(name);
   source_ids_.push_back(-1);  // resolved in the part at the first write
   resume_gap_from_.push_back(0);
+  last_t_ns_.push_back(0);
   return static_cast<std::uint16_t>(source_names_.size() - 1);
 }
 
@@ -162,6 +163,7 @@ bool StoreWriter::open(const StoreOptions& options, std::string& error) {
   loaded_positions_.clear();
   resumed_sources_.clear();
   std::fill(resume_gap_from_.begin(), resume_gap_from_.end(), 0);
+  std::fill(last_t_ns_.begin(), last_t_ns_.end(), 0);
   if (!make_directories(options.directory, error)) return false;
   const std::vector<std::string> parts = store_parts(options.directory);
   int last = 0;
@@ -375,7 +377,7 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
       }
     }
     for (const auto& [name, last_t_ns] : resumed_sources_) {
-      if (name == source_names_[i]) resume_gap_from_[i] = last_t_ns;
+      if (name == source_names_[i]) resume_gap_from_[i] = last_t_ns_[i] = last_t_ns;
     }
   }
   loaded_positions_.clear();
@@ -385,13 +387,14 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
   std::size_t stored = 0;
   const std::uint64_t gaps_before = gaps_recorded_, duplicates_before = duplicates_skipped_;
   const std::vector<LinkPosition> positions_before = positions_;
-  const std::vector<std::int64_t> resume_gap_before = resume_gap_from_;
+  const std::vector<std::int64_t> resume_gap_before = resume_gap_from_, last_t_before = last_t_ns_;
   // A failed transaction leaves the store as it was; so must it leave what we know of it.
   auto undo = [&] {
     gaps_recorded_ = gaps_before;
     duplicates_skipped_ = duplicates_before;
     positions_ = positions_before;
     resume_gap_from_ = resume_gap_before;
+    last_t_ns_ = last_t_before;
   };
   Violation violations[16];
   for (std::size_t i = 0; i < count; ++i) {
@@ -490,6 +493,12 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
 
 bool StoreWriter::admit(const Record& r, std::string& error) {
   error.clear();
+  if (!classify(r, error)) return false;
+  last_t_ns_[r.source] = std::max(last_t_ns_[r.source], r.t_ns);
+  return true;
+}
+
+bool StoreWriter::classify(const Record& r, std::string& error) {
   if (r.link_sequence == 0) {
     // Not from a link: whatever the bus carried between the last frame before the restart
     // and this one is unknown.
@@ -517,6 +526,11 @@ bool StoreWriter::admit(const Record& r, std::string& error) {
   } else if (r.link_sequence > p->sequence + 1 &&
              !insert_gap(r.source, p->t_ns, r.t_ns, static_cast<std::int64_t>(r.link_sequence - p->sequence - 1),
                          "the link sequence jumped: frames the writer numbered were never received", error)) {
+    return false;
+  }
+  if (r.link_started && r.link_sequence == 1 && last_t_ns_[r.source] != 0 &&
+      !insert_gap(r.source, last_t_ns_[r.source], r.t_ns, -1,
+                  "the ground link started again: what the bus carried while it was down is not known", error)) {
     return false;
   }
   p->sequence = r.link_sequence;

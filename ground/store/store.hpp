@@ -15,7 +15,8 @@
 // each DDS writer's frames are stored (link_position): a link frame it holds already is
 // skipped (a writer sends its history to a restarted recorder), and where frames are missing
 // it records a gap (the gap table): a link sequence that jumps (missed known), a source
-// that is not a link (missed unknown: the frames the bus carried while nothing recorded).
+// that is not a link (missed unknown: the frames the bus carried while nothing recorded), and
+// a ground link that started again (missed unknown: what the bus carried while it was down).
 #pragma once
 
 #include <array>
@@ -55,6 +56,9 @@ struct Record {
   // record a gap where a writer's sequence jumps.
   std::array<std::uint8_t, 16> link_writer{};
   std::uint64_t link_sequence = 0;
+  // The first frame of a ground link after its start (LinkFrame FLAG_LINK_STARTED): when the
+  // source has frames from before, what the bus carried in between is a gap of unknown count.
+  bool link_started = false;
 };
 
 struct StoreOptions {
@@ -123,6 +127,7 @@ class StoreWriter {
   void load_resume_state(sqlite3* db);
   // Whether r is stored (false: a duplicate); records a gap first if one ends at r.
   bool admit(const Record& r, std::string& error);
+  bool classify(const Record& r, std::string& error);  // admit()'s decision, before the bookkeeping
   bool insert_gap(std::uint16_t source, std::int64_t start_ns, std::int64_t end_ns, std::int64_t missed,
                   const char* why, std::string& error);
   bool open_part(int index, bool resume, std::string& error);
@@ -152,6 +157,7 @@ class StoreWriter {
   std::vector<LoadedPosition> loaded_positions_;
   std::vector<std::pair<std::string, std::int64_t>> resumed_sources_;  // name, last t_ns before the restart
   std::vector<std::int64_t> resume_gap_from_;  // per source index: last t_ns before the restart; 0: none
+  std::vector<std::int64_t> last_t_ns_;        // per source index: its last frame stored; 0: none
   std::uint64_t duplicates_skipped_ = 0;
   std::uint64_t gaps_recorded_ = 0;
 };

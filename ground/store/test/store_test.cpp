@@ -483,3 +483,28 @@ TEST(StoreLink, PositionsCarryIntoANewPart) {
   EXPECT_EQ(w.frames_written(), 20u);
   EXPECT_EQ(w.gaps_recorded(), 0u);
 }
+
+// A ground link started again is a new writer from sequence 1, its first frame flagged: the
+// frames the bus carried while it was down never reached the link, so the store records a
+// gap of unknown count between the old link's last frame and the new one's first. A fresh
+// store's first link frame is no gap.
+TEST(StoreLink, AGroundLinkStartedAgainIsAGapOfUnknownCount) {
+  const std::string dir = fresh_dir("link_started");
+  std::string error;
+  StoreWriter w;
+  ASSERT_TRUE(w.open({dir, 0, 0, false, "link restart", ""}, error)) << error;
+  const auto s = w.add_source("dds:downlink");
+  auto batch = link_frames(1, 10, 1, s);
+  batch.front().link_started = true;
+  auto again = link_frames(1, 5, 2, s);
+  for (Record& r : again) r.t_ns += 50000;
+  again.front().link_started = true;
+  batch.insert(batch.end(), again.begin(), again.end());
+  ASSERT_TRUE(w.write(batch.data(), batch.size(), error)) << error;
+  EXPECT_EQ(w.frames_written(), 15u);
+  EXPECT_EQ(w.gaps_recorded(), 1u);
+  w.close();
+  EXPECT_EQ(count(pixelrig::ground::store_parts(dir).at(0),
+                  "SELECT count(*) FROM gap WHERE start_ns = 10000 AND end_ns = 51000 AND missed IS NULL"),
+            1);
+}

@@ -148,13 +148,51 @@ def downlink_names():
             if "Fsw" in m.senders and "GroundLink" in {r for s in m.signals for r in s.receivers}}
 
 
-def downlink_shortfall(bus_log, telemetry):
+def _inside(stamp, windows):
+    """Whether a candump -L time '(1798098755.278079)' is strictly inside one of the windows."""
+    try:
+        sec, _, usec = stamp.strip("()").partition(".")
+        t_us = int(sec) * 1_000_000 + int(usec.ljust(6, "0")[:6])
+    except ValueError:
+        return False
+    return any(lo < t_us < hi for lo, hi in windows)
+
+
+def link_down_windows(store):
+    """[(after_us, before_us)] bus times (us since 1970) between which the ground link was not
+    carrying the bus: each gap the store recorded on dds:downlink (a ground link started
+    again, a link sequence that jumped), from the bus time of the last frame stored before
+    it to that of the first frame after it (ground/README.md, "A recorder started again")."""
+    from pixelrig_ground.store import StoreReader, StoreError
+    try:
+        reader = StoreReader(str(store), sources=["dds:downlink"])
+    except StoreError:
+        return []
+    windows = []
+    try:
+        for gap in reader.gaps(["dds:downlink"]):
+            def bus_time_at(t_ns, pick):
+                frames = [f.origin_ns for f in StoreReader(str(store), start_ns=t_ns, stop_ns=t_ns,
+                                                           sources=["dds:downlink"]) if f.origin_ns]
+                return pick(frames) // 1000 if frames else None
+            after = bus_time_at(gap.start_ns, max) if gap.start_ns else None
+            before = bus_time_at(gap.end_ns, min)
+            windows.append((after if after is not None else -1, before if before is not None else 1 << 62))
+    finally:
+        reader.close()
+    return windows
+
+
+def downlink_shortfall(bus_log, telemetry, link_down=(), not_carried=None):
     """[(frame name, frames on the bus, frames in the store)] of every downlink frame the
     ground store holds fewer of than the bus log (candump -L) shows fsw sent. The rig's link
     is lossless, so any shortfall is frames the ground segment lost: a run judged on it is
-    judged on less than fsw said."""
+    judged on less than fsw said. Frames on the bus while the ground link was down
+    (link_down: link_down_windows(), bus times in us) never reached the ground and are not
+    expected; not_carried, a dict if given, gets their count by frame name."""
     names = downlink_names()
     on_bus = dict.fromkeys(names.values(), 0)
+    not_carried = {} if not_carried is None else not_carried
     try:
         with open(bus_log, errors="replace") as f:
             for line in f:
@@ -166,8 +204,12 @@ def downlink_shortfall(bus_log, telemetry):
                 except ValueError:
                     continue
                 name = names.get(can_id)
-                if name:
-                    on_bus[name] += 1
+                if not name:
+                    continue
+                if link_down and _inside(parts[0], link_down):
+                    not_carried[name] = not_carried.get(name, 0) + 1
+                    continue
+                on_bus[name] += 1
     except OSError as e:
         raise RecordError(f"{bus_log}: {e}") from None
     stored = {name: len(telemetry[name].t_s) if name in telemetry else 0 for name in on_bus}

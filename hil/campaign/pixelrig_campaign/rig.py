@@ -247,7 +247,7 @@ class Rig:
         return rc
 
     # What a part says once it is up (in its log).
-    READY_LINES = {"fsw": "fsw: ready", "ground_recorder": "ready part="}
+    READY_LINES = {"fsw": "fsw: ready", "ground_recorder": "ready part=", "ground_link": "ready can="}
 
     def restart(self, name, ready_timeout_s=None, wait=True):
         """Starts a killed part again with its own command line; its log is a new file

@@ -173,7 +173,13 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         telemetry, damage = records.load_telemetry(rig.store_path, run.clock)
         if damage:
             facts["store_damage"] = damage
-        short = records.downlink_shortfall(rig.bus_log_path, telemetry)
+        # Frames on the bus while the ground link was down (a rig fault) never reached the
+        # ground: the store records that as a gap, and they are counted apart, not expected.
+        not_carried = {}
+        short = records.downlink_shortfall(rig.bus_log_path, telemetry, records.link_down_windows(rig.store_path),
+                                           not_carried)
+        if not_carried:
+            facts["downlink_not_carried"] = not_carried
         if short:
             facts["downlink_lost"] = {name: {"bus": n, "store": m} for name, n, m in short}
             lost = ", ".join(f"{name} {n - m} of {n}" for name, n, m in short)

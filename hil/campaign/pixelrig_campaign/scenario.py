@@ -8,7 +8,7 @@ Campaign keys (the plant ignores them; the runner strips them from the run's cop
     telecommands: [{at_s, command, argument?, parameter?, value?, forged?, replay?}]   sent through the
                       ground link; replay: true sends again, byte for byte, the frames of the last
                       genuine telecommand of that command and argument before it (a recorded uplink)
-    rig_faults: [{at_s, restart: fsw|ground_recorder, down_s}]   the part is killed (SIGKILL)
+    rig_faults: [{at_s, restart: fsw|ground_recorder|ground_link, down_s}]   the part is killed (SIGKILL)
                       when the simulated time reaches at_s and started again down_s of wall time later
     cage_calibration: optional calibration file for cage_node (else cage_node calibrates)
     short: {duration_s, criteria: {name: {key: value}}}   --short: CI's version of the run
@@ -339,9 +339,9 @@ class RigFault:
         return f"t={self.at_s:g} s: {self.restart} killed, started again {self.down_s:g} s later"
 
 
-# The parts the runner can kill and start again (rig.Rig.restart). The ground link and
-# cage_node are not yet among them (hil/campaign/README.md, "Rig faults").
-RESTARTABLE = ("fsw", "ground_recorder")
+# The parts the runner can kill and start again (rig.Rig.restart). cage_node is not yet
+# among them (hil/campaign/README.md, "Rig faults").
+RESTARTABLE = ("fsw", "ground_recorder", "ground_link")
 
 
 def _rig_faults(where, specs, duration_s, left_out=None):

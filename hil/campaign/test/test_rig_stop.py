@@ -70,3 +70,33 @@ def test_a_store_with_fewer_downlink_frames_than_the_bus_is_a_shortfall(tmp_path
     assert records.downlink_shortfall(log, _telemetry(HkMode=3, **{tc_ack: 1})) == []
     assert records.downlink_shortfall(log, _telemetry(HkMode=2, **{tc_ack: 1})) == [("HkMode", 3, 2)]
     assert records.downlink_shortfall(log, _telemetry(HkMode=3)) == [(tc_ack, 1, 0)]
+    # While the ground link was down (a gap the store recorded: bus times 1.5 s to 2.5 s,
+    # exclusive), the HkMode at 2.0 s never reached the ground: not expected, counted apart.
+    # A window that excuses it must not excuse the frames at its edges, which did arrive.
+    not_carried = {}
+    assert records.downlink_shortfall(log, _telemetry(HkMode=2, **{tc_ack: 1}), [(1_500_000, 2_500_000)],
+                                      not_carried) == []
+    assert not_carried == {"HkMode": 1}
+    assert records.downlink_shortfall(log, _telemetry(HkMode=1, **{tc_ack: 1}), [(1_000_000, 3_000_000)]) == \
+        [("HkMode", 2, 1)]
+
+
+def test_link_down_windows_are_the_bus_times_around_each_downlink_gap(tmp_path):
+    """From the store's gaps on dds:downlink (recorded by the C++ StoreWriter when a ground link
+    starts again, store_test.cpp) to bus-time windows: from the bus time of the last frame
+    stored before the gap to that of the first after it; gaps of other sources do not count."""
+    import sqlite3
+    from pixelrig_ground.store import StoredFrame, StoreWriter, store_parts
+    t0 = 1_800_000_000_000_000_000
+    store = tmp_path / "store"
+    with StoreWriter(store, evaluate_limits=False) as w:
+        for i in (0, 1, 2, 7, 8):    # received 5 ms after they were on the bus
+            w.add(StoredFrame(t_ns=t0 + i * 1_000_000_000 + 5_000_000, source="dds:downlink", can_id=0x300, flags=0,
+                              dlc=8, data=bytes(8), origin_ns=t0 + i * 1_000_000_000))
+        w.add(StoredFrame(t_ns=t0, source="vcan0", can_id=0x300, flags=0, dlc=8, data=bytes(8)))
+    with sqlite3.connect(store_parts(store)[0]) as db:
+        db.execute("INSERT INTO gap(source, start_ns, end_ns, missed, why) SELECT id, ?, ?, NULL, 'link' FROM source "
+                   "WHERE name = 'dds:downlink'", (t0 + 2_005_000_000, t0 + 7_005_000_000))
+        db.execute("INSERT INTO gap(source, start_ns, end_ns, missed, why) SELECT id, ?, ?, NULL, 'can' FROM source "
+                   "WHERE name = 'vcan0'", (t0, t0 + 9_000_000_000))
+    assert records.link_down_windows(store) == [((t0 + 2_000_000_000) // 1000, (t0 + 7_000_000_000) // 1000)]
