@@ -160,7 +160,8 @@ fdds::DomainParticipant* create_loopback_participant(const ParticipantOptions& o
   }
   if (!options.participant_name.empty()) qos.name(options.participant_name);
   fdds::DomainParticipant* participant =
-      factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
+      factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, options.listener,
+                                  options.listener ? fdds::StatusMask::none() : fdds::StatusMask::all());
   if (participant == nullptr) {
     error = where + ": Fast DDS could not create the participant on domain " + std::to_string(domain);
     return nullptr;

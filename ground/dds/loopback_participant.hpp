@@ -20,6 +20,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 namespace pixelrig::ground {
@@ -29,6 +30,9 @@ struct ParticipantOptions {
   std::string profile_name = "pixelrig_ground";
   int domain = -1;                             // -1: $PIXELRIG_DDS_DOMAIN, else 0
   std::string participant_name;                // shown in DDS tools; empty: the profile's
+  // Told of other participants as they are discovered and leave (their names); given at
+  // creation, so none discovered first is missed. Not owned.
+  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
 
 // $PIXELRIG_DDS_PROFILE if set, else the repository's config/ground/fastdds_loopback.xml.

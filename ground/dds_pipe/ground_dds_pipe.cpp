@@ -7,17 +7,21 @@
 //   stdout: ready domain=<d>                                 entities up (and matched, --wait-match)
 //           matched <topic> <count>                          a peer appeared or left
 //           sent <link_sequence>                             a stdin line was written
+//           peer <name> up|gone                              a participant (ground_link, ...)
+//                                                            was discovered or left
 //           frame <topic> <reception_ns> <bus_time_ns> <link_sequence> <flags> <id hex> <data hex>
 //   stderr: errors, one line each, with the reason
 //
 // Without --publish it runs until SIGINT/SIGTERM or --duration-s.
-// Exit status: 0 ok, 1 a write failed or a wait timed out, 2 usage or setup error.
+// Exit status: 0 ok, 1 a write failed or a wait timed out, 2 usage or setup error, 3 no
+// participant of the --wait-peer name came.
 #include <poll.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdarg>
+#include <map>
 #include <memory>
 #include <chrono>
 #include <condition_variable>
@@ -79,6 +83,7 @@ struct Matches {
   std::condition_variable changed;
   int writer_matches = 0;
   std::vector<int> reader_matches;
+  std::map<std::string, int> peers;  // participant name -> how many are there
 };
 
 class ReaderListener : public fdds::DataReaderListener {
@@ -133,6 +138,35 @@ class WriterListener : public fdds::DataWriterListener {
   Matches& matches_;
 };
 
+// The other participants by name (ground_link, ground_recorder, ...): a telecommand is
+// only worth sending while a ground link is there to put it on the bus.
+class PeerListener : public fdds::DomainParticipantListener {
+ public:
+  explicit PeerListener(Matches& matches) : matches_(matches) {}
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const std::string name = info.info.m_participantName.to_string();
+    bool up = false;
+    {
+      std::lock_guard<std::mutex> lock(matches_.mutex);
+      int& count = matches_.peers[name];
+      if (info.status == Status::DISCOVERED_PARTICIPANT) {
+        ++count;
+        up = true;
+      } else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+        count = std::max(0, count - 1);
+      } else {
+        return;
+      }
+    }
+    matches_.changed.notify_all();
+    out_line("peer %s %s", name.c_str(), up ? "up" : "gone");
+  }
+
+ private:
+  Matches& matches_;
+};
+
 // Reads stdin line by line with read(2) (stdio's buffering would hide lines from poll()).
 // Returns 1 with a line, 0 on timeout, -1 at end of input.
 int read_line(std::string& pending, std::string& line, int timeout_ms) {
@@ -164,14 +198,18 @@ int read_line(std::string& pending, std::string& line, int timeout_ms) {
 void usage(FILE* to) {
   std::fputs(
       "usage: ground_dds_pipe [--publish TOPIC] [--subscribe TOPIC]... [--wait-match N]\n"
-      "                       [--timeout-s S] [--duration-s S] [--flags N] [--domain D] [--profile FILE]\n"
+      "                       [--wait-peer NAME] [--timeout-s S] [--duration-s S] [--flags N] [--name NAME]\n"
+      "                       [--domain D] [--profile FILE]\n"
       "  TOPIC: downlink | uplink (pixelrig/downlink, pixelrig/uplink)\n"
       "  --publish TOPIC    publish one LinkFrame per stdin line '<id hex> <data hex> [flags]'\n"
       "  --subscribe TOPIC  print 'frame <topic> <reception_ns> <bus_time_ns> <seq> <flags> <id> <data>'\n"
       "  --wait-match N     before 'ready': the writer has N matched readers and every reader\n"
       "                     N matched writers (within --timeout-s, default 10)\n"
+      "  --wait-peer NAME   before 'ready': a participant named NAME (ground_link, ...) is there\n"
+      "                     (within --timeout-s)\n"
       "  --duration-s S     without --publish: exit after S seconds (default: at SIGINT/SIGTERM)\n"
       "  --flags N          LinkFrame.flags of published frames unless a line gives its own\n"
+      "  --name NAME        this participant's name (default ground_dds_pipe)\n"
       "  --domain D         DDS domain (default $PIXELRIG_DDS_DOMAIN, else 0)\n"
       "  --profile FILE     Fast DDS XML profile (default config/ground/fastdds_loopback.xml)\n",
       to);
@@ -211,6 +249,7 @@ int main(int argc, char** argv) {
   LinkTopic publish_topic = LinkTopic::uplink;
   std::vector<LinkTopic> subscribe;
   int wait_match = 0;
+  std::string wait_peer;
   double timeout_s = 10.0, duration_s = -1.0;
   std::uint32_t default_flags = 0;
   for (int i = 1; i < argc; ++i) {
@@ -241,6 +280,10 @@ int main(int argc, char** argv) {
       subscribe.push_back(t);
     } else if (a == "--wait-match") {
       wait_match = std::atoi(value());
+    } else if (a == "--name") {
+      options.participant_name = value();
+    } else if (a == "--wait-peer") {
+      wait_peer = value();
     } else if (a == "--timeout-s") {
       timeout_s = std::atof(value());
     } else if (a == "--duration-s") {
@@ -268,6 +311,8 @@ int main(int argc, char** argv) {
   matches.reader_matches.assign(subscribe.size(), 0);
   std::vector<std::unique_ptr<ReaderListener>> reader_listeners;
   WriterListener writer_listener(publish_topic, matches);
+  PeerListener peer_listener(matches);
+  options.listener = &peer_listener;
 
   std::string error;
   pixelrig::ground::DdsLink link;
@@ -289,6 +334,16 @@ int main(int argc, char** argv) {
     if (link.reader(subscribe[i], reader_listeners.back().get(), error) == nullptr) {
       std::fprintf(stderr, "ground_dds_pipe: %s\n", error.c_str());
       return 2;
+    }
+  }
+  // The peer first: without a ground link no match can come, and this says why.
+  if (!wait_peer.empty()) {
+    std::unique_lock<std::mutex> lock(matches.mutex);
+    if (!matches.changed.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                                  [&] { return matches.peers[wait_peer] > 0; })) {
+      std::fprintf(stderr, "ground_dds_pipe: no %s on DDS domain %d within %.1f s (is it running on this domain?)\n",
+                   wait_peer.c_str(), link.domain(), timeout_s);
+      return 3;
     }
   }
   if (wait_match > 0) {

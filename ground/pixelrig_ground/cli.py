@@ -540,7 +540,7 @@ def cmd_import(args):
 
 
 def cmd_command(args):
-    from .links import CanLink, DdsLink, send_until_acked
+    from .links import CanLink, DdsLink, LinkDown, send_until_acked
     from .telecommand import CommandRefused, MissionKey, SequenceCounter, Telecommand
     if not args.dry_run and bool(args.can) == bool(args.dds):
         return fail("command: give --can IFACE or --dds (or --dry-run)", 2)
@@ -567,8 +567,10 @@ def cmd_command(args):
     if args.dry_run:
         return 0
     try:
+        # Over DDS only while a ground link is there to put it on the bus: a command written
+        # to the uplink with none would be read by the recorder alone and lost, not queued.
         link = CanLink(args.can) if args.can else DdsLink(domain=args.domain, profile=args.profile,
-                                                          timeout=args.link_timeout)
+                                                          timeout=args.link_timeout, require_peer="ground_link")
     except (OSError, ProcessError) as e:
         return fail(f"command: no link, nothing sent: {e}")
     try:
@@ -577,6 +579,8 @@ def cmd_command(args):
             print("command: sent", file=sys.stderr)
             return 0
         ack, transmissions = send_until_acked(link, tc, frames, args.timeout, args.retry_s)
+    except LinkDown as e:
+        return fail(f"command: REFUSED, the ground link went away: {e}", 2)
     finally:
         link.close()
     if transmissions > 1:

@@ -13,6 +13,7 @@ from .processes import ChildProgram, ProcessError, dds_args
 from .telecommand import RESULT_TEXT, RESULTS
 
 TC_ACK = 0x280
+PEER_MISSING = 3   # ground_dds_pipe's exit status: no participant of the --wait-peer name came
 
 
 class CanLink:
@@ -34,12 +35,25 @@ class CanLink:
         self.bus.shutdown()
 
 
+class LinkDown(RuntimeError):
+    """The ground link is not there: nothing was sent."""
+
+
 class DdsLink:
-    """pixelrig/uplink out, pixelrig/downlink in, through ground_dds_pipe."""
+    """pixelrig/uplink out, pixelrig/downlink in, through ground_dds_pipe.
+
+    require_peer: the participant that must be there for a send to mean anything (for
+    telecommands: "ground_link", the one that puts them on the bus; the recorder also reads
+    the uplink, so a matched reader alone proves nothing). Opening waits for it; send()
+    refuses with LinkDown once it has left (a clean exit is seen at once, a crash when its
+    DDS lease runs out, 10 s)."""
 
     def __init__(self, domain=None, profile=None, wait_match=1, timeout=10.0, publish="uplink",
-                 subscribe=("downlink",), attempts=3):
-        args = []
+                 subscribe=("downlink",), attempts=3, require_peer=None):
+        self.require_peer = require_peer
+        self.peers = {}                  # participant name -> how many are there
+        self.domain = domain
+        args = ["--wait-peer", require_peer] if require_peer else []
         if publish:
             args += ["--publish", publish]
         for s in subscribe:
@@ -57,7 +71,8 @@ class DdsLink:
                 return
             except ProcessError:
                 self.pipe.stop()
-                if attempt == attempts - 1:
+                # A missing peer is not discovery being slow one way: asking again won't help.
+                if attempt == attempts - 1 or self.pipe.proc.returncode == PEER_MISSING:
                     raise
 
     def _on_line(self, line):
@@ -65,10 +80,16 @@ class DdsLink:
             parts = line.split()
             data = bytes.fromhex(parts[7]) if len(parts) > 7 else b""
             self.frames.put((int(parts[6], 16), data, int(parts[2]), parts[1], int(parts[5])))
+        elif line.startswith("peer "):
+            _, name, state = line.split(maxsplit=2)
+            self.peers[name] = max(0, self.peers.get(name, 0) + (1 if state == "up" else -1))
         else:
             self.pipe.lines.put(line)
 
     def send(self, frames):
+        if self.require_peer and not self.peers.get(self.require_peer):
+            raise LinkDown(f"{self.require_peer} has left DDS domain {self.domain if self.domain is not None else 'default'}"
+                           f": not sent (is it running?)")
         for frame_id, data in frames:
             self.pipe.send_line(f"{frame_id:03x} {data.hex() or '-'}")
         for _ in frames:

@@ -2,6 +2,8 @@
 payload bytes of TcHeader and TcArgument, first 8 bytes, little-endian mac_low/mac_high);
 wrong arguments are refused before any frame exists; sequence numbers only increase."""
 import hashlib
+import subprocess
+import time
 import hmac
 
 import pytest
@@ -149,3 +151,44 @@ def test_a_lost_command_is_sent_again_until_answered(key_file):
 def test_command_refuses_a_retry_interval_that_is_not_positive(key_file):
     r = run_cli("command", "arm", "--dds", "--key-file", key_file, "--retry-s", "0")
     assert r.returncode == 2 and "--retry-s 0 must be seconds > 0" in r.stderr
+
+
+def test_over_dds_a_command_with_no_ground_link_is_refused_naming_it(key_file, build_dir):
+    """Only the ground link puts the uplink on the bus; the recorder reads it too, so a matched
+    reader proves nothing. With no participant named ground_link on the domain the command is
+    refused with a line that says so, not written to the uplink and lost."""
+    recorder_stand_in = subprocess.Popen([str(build_dir / "ground" / "ground_dds_pipe"), "--subscribe", "uplink",
+                                          "--name", "ground_recorder", "--duration-s", "30"],
+                                         stdout=subprocess.PIPE, text=True)
+    try:
+        assert recorder_stand_in.stdout.readline().startswith("ready")
+        r = run_cli("command", "no-op", "--key-file", key_file, "--dds", "--link-timeout", "3", timeout=120)
+    finally:
+        recorder_stand_in.terminate()
+        recorder_stand_in.wait()
+    assert r.returncode == 1, r.stderr
+    assert "no link, nothing sent" in r.stderr and "no ground_link on DDS domain" in r.stderr, r.stderr
+
+
+def test_a_dds_link_refuses_to_send_once_the_ground_link_has_left(build_dir):
+    """The ground link seen, then gone (a clean exit is seen at once): send() raises LinkDown
+    and writes nothing."""
+    from pixelrig_ground.links import DdsLink, LinkDown
+    link_stand_in = subprocess.Popen([str(build_dir / "ground" / "ground_dds_pipe"), "--subscribe", "uplink",
+                                      "--name", "ground_link", "--duration-s", "60"], stdout=subprocess.PIPE, text=True)
+    link = None
+    try:
+        assert link_stand_in.stdout.readline().startswith("ready")
+        link = DdsLink(publish="uplink", subscribe=(), wait_match=1, require_peer="ground_link")
+        link.send([(0x200, bytes(8))])                 # there: sent
+        link_stand_in.terminate()
+        link_stand_in.wait()
+        deadline = time.monotonic() + 15
+        while link.peers.get("ground_link") and time.monotonic() < deadline:
+            time.sleep(0.1)
+        with pytest.raises(LinkDown, match="ground_link has left DDS domain"):
+            link.send([(0x200, bytes(8))])
+    finally:
+        if link:
+            link.close()
+        link_stand_in.kill()
