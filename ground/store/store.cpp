@@ -396,15 +396,19 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
     resume_gap_from_ = resume_gap_before;
     last_t_ns_ = last_t_before;
   };
+  auto abandon = [&](std::string why) {
+    std::string ignored;
+    exec("ROLLBACK", ignored);
+    undo();
+    error = std::move(why);
+    return false;
+  };
   Violation violations[16];
   for (std::size_t i = 0; i < count; ++i) {
     const Record& r = records[i];
     if (!admit(r, error)) {
       if (error.empty()) continue;  // stored already
-      std::string rollback_error;
-      exec("ROLLBACK", rollback_error);
-      undo();
-      return false;
+      return abandon(error);
     }
     ++stored;
     std::size_t violation_count = 0;
@@ -428,10 +432,7 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
     const int rc = sqlite3_step(s);
     sqlite3_reset(s);
     if (rc != SQLITE_DONE) {
-      error = sqlite_error(db_, "cannot insert frame", part_path_);
-      exec("ROLLBACK", error);
-      undo();
-      return false;
+      return abandon(sqlite_error(db_, "cannot insert frame", part_path_));
     }
     frame_id = sqlite3_last_insert_rowid(db_);
     for (std::size_t v = 0; v < violation_count; ++v) {
@@ -452,10 +453,7 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
   const int update_rc = sqlite3_step(update_dropped_);
   sqlite3_reset(update_dropped_);
   if (update_rc != SQLITE_DONE) {
-    error = sqlite_error(db_, "cannot update the drop counter", part_path_);
-    exec("ROLLBACK", error);
-    undo();
-    return false;
+    return abandon(sqlite_error(db_, "cannot update the drop counter", part_path_));
   }
   // How far each link writer is stored, in the same transaction as its frames.
   for (LinkPosition& p : positions_) {
@@ -469,19 +467,10 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
     const int position_rc = sqlite3_step(sp);
     sqlite3_reset(sp);
     if (position_rc != SQLITE_DONE) {
-      error = sqlite_error(db_, "cannot update a link position", part_path_);
-      exec("ROLLBACK", error);
-      undo();
-      return false;
+      return abandon(sqlite_error(db_, "cannot update a link position", part_path_));
     }
   }
-  std::string commit_error;
-  if (!exec("COMMIT", commit_error)) {
-    error = commit_error;
-    exec("ROLLBACK", commit_error);
-    undo();
-    return false;
-  }
+  if (std::string commit_error; !exec("COMMIT", commit_error)) return abandon(commit_error);
   for (LinkPosition& p : positions_) p.dirty = false;
   // The last frame's row id, not sqlite3_last_insert_rowid(): a limit violation inserted
   // after the last frame would be that.
