@@ -406,7 +406,8 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
   Violation violations[16];
   for (std::size_t i = 0; i < count; ++i) {
     const Record& r = records[i];
-    if (!admit(r, error)) {
+    std::int64_t t_ns = r.t_ns;
+    if (!admit(r, t_ns, error)) {
       if (error.empty()) continue;  // stored already
       return abandon(error);
     }
@@ -417,7 +418,7 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
       level = check_frame(r.can_id, r.data.data(), r.size, violations, 16, violation_count);
     }
     sqlite3_stmt* s = insert_frame_;
-    sqlite3_bind_int64(s, 1, r.t_ns);
+    sqlite3_bind_int64(s, 1, t_ns);
     sqlite3_bind_int64(s, 2, source_ids_[r.source]);
     sqlite3_bind_int64(s, 3, r.can_id);
     sqlite3_bind_int64(s, 4, r.flags);
@@ -480,14 +481,15 @@ bool StoreWriter::write(const Record* records, std::size_t count, std::uint64_t 
   return roll_if_due(error);
 }
 
-bool StoreWriter::admit(const Record& r, std::string& error) {
+bool StoreWriter::admit(const Record& r, std::int64_t& t_ns, std::string& error) {
   error.clear();
-  if (!classify(r, error)) return false;
-  last_t_ns_[r.source] = std::max(last_t_ns_[r.source], r.t_ns);
+  t_ns = r.t_ns;
+  if (!classify(r, t_ns, error)) return false;
+  last_t_ns_[r.source] = std::max(last_t_ns_[r.source], t_ns);
   return true;
 }
 
-bool StoreWriter::classify(const Record& r, std::string& error) {
+bool StoreWriter::classify(const Record& r, std::int64_t& t_ns, std::string& error) {
   if (r.link_sequence == 0) {
     // Not from a link: whatever the bus carried between the last frame before the restart
     // and this one is unknown.
@@ -505,25 +507,32 @@ bool StoreWriter::classify(const Record& r, std::string& error) {
     positions_.push_back({r.source, r.link_writer, 0, 0, false});
     p = positions_.end() - 1;
     if (r.link_sequence > 1 &&
-        !insert_gap(r.source, 0, r.t_ns, static_cast<std::int64_t>(r.link_sequence - 1),
+        !insert_gap(r.source, 0, t_ns, static_cast<std::int64_t>(r.link_sequence - 1),
                     "a writer's first frames were not received (the recorder joined it late)", error)) {
       return false;
     }
   } else if (r.link_sequence <= p->sequence) {
     ++duplicates_skipped_;  // the writer's history, sent again to a recorder started again
     return false;
-  } else if (r.link_sequence > p->sequence + 1 &&
-             !insert_gap(r.source, p->t_ns, r.t_ns, static_cast<std::int64_t>(r.link_sequence - p->sequence - 1),
-                         "the link sequence jumped: frames the writer numbered were never received", error)) {
-    return false;
+  } else {
+    // A reliable reader hands frames over in the writer's order but stamps each when it
+    // arrived, and a frame sent again after a loss arrives after later ones. Its receive
+    // time is then the moment the ground could have it in order: the store's time order
+    // (by which it is read and played back) stays the order fsw sent.
+    t_ns = std::max(t_ns, p->t_ns);
+    if (r.link_sequence > p->sequence + 1 &&
+        !insert_gap(r.source, p->t_ns, t_ns, static_cast<std::int64_t>(r.link_sequence - p->sequence - 1),
+                    "the link sequence jumped: frames the writer numbered were never received", error)) {
+      return false;
+    }
   }
   if (r.link_started && r.link_sequence == 1 && last_t_ns_[r.source] != 0 &&
-      !insert_gap(r.source, last_t_ns_[r.source], r.t_ns, -1,
+      !insert_gap(r.source, last_t_ns_[r.source], t_ns, -1,
                   "the ground link started again: what the bus carried while it was down is not known", error)) {
     return false;
   }
   p->sequence = r.link_sequence;
-  p->t_ns = r.t_ns;
+  p->t_ns = t_ns;
   p->dirty = true;
   return true;
 }

@@ -125,9 +125,11 @@ class StoreWriter {
     std::int64_t t_ns = 0;
   };
   void load_resume_state(sqlite3* db);
-  // Whether r is stored (false: a duplicate); records a gap first if one ends at r.
-  bool admit(const Record& r, std::string& error);
-  bool classify(const Record& r, std::string& error);  // admit()'s decision, before the bookkeeping
+  // Whether r is stored (false: a duplicate); records a gap first if one ends at r. t_ns:
+  // the receive time to store, never before the last stored of r's link writer (DDS stamps
+  // a frame it had to ask for again later than the frames that came after it).
+  bool admit(const Record& r, std::int64_t& t_ns, std::string& error);
+  bool classify(const Record& r, std::int64_t& t_ns, std::string& error);  // admit()'s decision
   bool insert_gap(std::uint16_t source, std::int64_t start_ns, std::int64_t end_ns, std::int64_t missed,
                   const char* why, std::string& error);
   bool open_part(int index, bool resume, std::string& error);

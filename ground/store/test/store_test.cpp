@@ -422,6 +422,27 @@ TEST(StoreLink, EachWriterHasItsOwnSequence) {
   EXPECT_EQ(count(pixelrig::ground::store_parts(dir).at(0), "SELECT count(*) FROM link_position"), 2);
 }
 
+// A reliable DDS reader hands a writer's frames over in order but stamps each when it
+// arrived: frame 2, lost once and sent again, arrives after frame 3. The store keeps the
+// writer's order in time too (its readers and the player go by time), and its gap edges.
+TEST(StoreLink, AFrameSentAgainKeepsItsPlaceInTime) {
+  const std::string dir = fresh_dir("link_order");
+  std::string error;
+  StoreWriter w;
+  ASSERT_TRUE(w.open({dir, 0, 0, false, "order", ""}, error)) << error;
+  const auto s = w.add_source("dds:downlink");
+  const Record batch[] = {link_frame(1000, 1, 1, s), link_frame(3000, 2, 1, s), link_frame(2000, 3, 1, s),
+                          link_frame(2500, 5, 1, s), link_frame(900, 1, 2, s)};
+  ASSERT_TRUE(w.write(batch, 5, error)) << error;
+  w.close();
+  const std::string part = pixelrig::ground::store_parts(dir).at(0);
+  EXPECT_EQ(count(part, "SELECT t_ns FROM frame WHERE id = 3"), 3000);  // not before frame 2
+  EXPECT_EQ(count(part, "SELECT t_ns FROM frame WHERE id = 4"), 3000);
+  EXPECT_EQ(count(part, "SELECT count(*) FROM gap WHERE start_ns = 3000 AND end_ns = 3000 AND missed = 1"), 1);
+  EXPECT_EQ(count(part, "SELECT t_ns FROM frame WHERE id = 5"), 900);  // another writer: its own time
+  EXPECT_EQ(count(part, "SELECT t_ns FROM link_position WHERE writer LIKE '01%'"), 3000);
+}
+
 // Frames a writer numbered and never delivered (its history overflowed while the recorder
 // was down, or the recorder joined late) are a gap with the count missing.
 TEST(StoreLink, ASequenceThatJumpsIsAGapWithTheFramesMissed) {
