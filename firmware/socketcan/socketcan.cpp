@@ -182,14 +182,27 @@ Error Socket::open(const char* interface, const Filter* filters, std::size_t fil
   return Error::none;
 }
 
-Error Socket::send(const Frame& frame) noexcept {
-  if (fd_ < 0) return Error::not_open;
+namespace {
+
+// The kernel's frame for one of ours; Error::none, or why it cannot be sent.
+Error encode(const Frame& frame, can_frame& raw) noexcept {
   if (frame.length > CAN_MAX_DLEN) return Error::frame_too_long;
-  if (frame.id > (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) return Error::invalid_identifier;
-  can_frame raw{};
-  raw.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0u) | (frame.remote ? CAN_RTR_FLAG : 0u);
+  const std::uint32_t max_id = frame.error ? CAN_ERR_MASK : (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+  if (frame.id > max_id) return Error::invalid_identifier;
+  raw = can_frame{};
+  raw.can_id = frame.error ? (frame.id | CAN_ERR_FLAG)
+                           : frame.id | (frame.extended ? CAN_EFF_FLAG : 0u) | (frame.remote ? CAN_RTR_FLAG : 0u);
   raw.can_dlc = frame.length;
   std::memcpy(raw.data, frame.data.data(), frame.length);
+  return Error::none;
+}
+
+}  // namespace
+
+Error Socket::send(const Frame& frame) noexcept {
+  if (fd_ < 0) return Error::not_open;
+  can_frame raw;
+  if (const Error e = encode(frame, raw); e != Error::none) return e;
   const ssize_t n = ::send(fd_, &raw, sizeof raw, MSG_DONTWAIT);
   if (n == static_cast<ssize_t>(sizeof raw)) return Error::none;
   return n < 0 ? fail(errno) : Error::io_error;
@@ -210,14 +223,8 @@ std::size_t Socket::send_batch(const Frame* frames, std::size_t count, Error& er
     std::size_t n = 0;
     Error invalid = Error::none;
     for (; n < kChunk && sent + n < count; ++n) {
-      const Frame& frame = frames[sent + n];
-      if (frame.length > CAN_MAX_DLEN) invalid = Error::frame_too_long;
-      if (frame.id > (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) invalid = Error::invalid_identifier;
+      invalid = encode(frames[sent + n], raw[n]);
       if (invalid != Error::none) break;  // the frames before it still go
-      raw[n] = can_frame{};
-      raw[n].can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0u) | (frame.remote ? CAN_RTR_FLAG : 0u);
-      raw[n].can_dlc = frame.length;
-      std::memcpy(raw[n].data, frame.data.data(), frame.length);
       io[n] = iovec{&raw[n], sizeof raw[n]};
       messages[n] = mmsghdr{};
       messages[n].msg_hdr.msg_iov = &io[n];

@@ -59,6 +59,10 @@ struct Frame {
   std::uint32_t id = 0;        // 11-bit (or 29-bit if extended) identifier, no flag bits
   bool extended = false;
   bool remote = false;
+  // Send only: an error frame, id = its CAN_ERR_* class bits, data = the detail bytes. A
+  // controller makes its own; the rig sends them to inject bus faults (a receiver gets
+  // them as typed errors, never as frames).
+  bool error = false;
   std::uint8_t length = 0;     // 0..8
   std::array<std::uint8_t, 8> data{};
   std::uint64_t timestamp_ns = 0;  // kernel receive time, CLOCK_REALTIME [ns]; 0 on send

@@ -182,6 +182,21 @@ TEST(SocketcanErrors, ControllerErrorFramesArriveAsTypedErrors) {
   EXPECT_EQ(rx.receive(got, 1000), Error::controller_problem);
   EXPECT_EQ(rx.last_error_frame().data[1], CAN_ERR_CRTL_RX_PASSIVE);
 
+  // The same through the API, as the plant injects a bus fault: one alone and in a batch.
+  Frame error;
+  error.error = true;
+  error.id = CAN_ERR_PROT;
+  error.length = CAN_ERR_DLC;
+  ASSERT_EQ(tx.send(error), Error::none);
+  EXPECT_EQ(rx.receive(got, 1000), Error::protocol_violation);
+  const Frame batch[] = {make_frame(0x10, 1), error};
+  Error batch_error = Error::none;
+  ASSERT_EQ(tx.send_batch(batch, 2, batch_error), 2u) << describe(batch_error);
+  EXPECT_EQ(rx.receive(got, 1000), Error::none);
+  EXPECT_EQ(rx.receive(got, 1000), Error::protocol_violation);
+  error.id = CAN_ERR_MASK + 1;
+  EXPECT_EQ(tx.send(error), Error::invalid_identifier);
+
   Socket quiet;  // a socket that did not ask for error frames never sees them
   Options no_errors;
   no_errors.report_error_frames = false;
