@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <linux/can/error.h>
+
 #include "catalog_lookup.hpp"
 #include "pixelrig_messages.hpp"
 
@@ -215,6 +217,36 @@ std::vector<Frame> CanBridge::garbage(std::size_t n, plant::RandomStream& stream
   }
   counters_.garbage_sent += n;
   return out;
+}
+
+std::vector<Frame> CanBridge::error_frames(const plant::BusErrorBurst& burst) {
+  Frame f;
+  f.error = true;
+  f.length = CAN_ERR_DLC;
+  switch (burst.error) {
+    case plant::BusError::protocol:
+      f.id = CAN_ERR_PROT;
+      f.data[2] = CAN_ERR_PROT_BIT;
+      break;
+    case plant::BusError::controller:
+      f.id = CAN_ERR_CRTL;
+      f.data[1] = CAN_ERR_CRTL_RX_PASSIVE;
+      break;
+    case plant::BusError::bus_off:
+      f.id = CAN_ERR_BUSOFF;
+      break;
+  }
+  counters_.error_frames_sent += burst.frames;
+  return std::vector<Frame>(burst.frames, f);
+}
+
+Frame CanBridge::tick_fault(plant::TickFault fault, std::uint32_t step, double time_s, double previous_time_s) {
+  if (fault == plant::TickFault::duplicate || step == 0) {
+    ++counters_.ticks_duplicated;
+    return step_tick(step, time_s);
+  }
+  ++counters_.ticks_stale;
+  return step_tick(step - 1, previous_time_s);
 }
 
 FrameOutcome CanBridge::reject(FrameOutcome outcome, const Frame& frame, const char* what) {

@@ -45,6 +45,9 @@ struct BusCounters {
   std::uint64_t send_failed = 0;
   std::uint64_t encode_failed = 0;    //!< a value the frame cannot carry (never expected)
   std::uint64_t garbage_sent = 0;     //!< bus_garbage fault frames
+  std::uint64_t error_frames_sent = 0;  //!< error_frames fault frames
+  std::uint64_t ticks_duplicated = 0;   //!< step_tick fault: a step's tick sent twice
+  std::uint64_t ticks_stale = 0;        //!< step_tick fault: the step before's tick after it
 
   std::uint64_t rejected() const { return wrong_length + unknown_id + out_of_range; }
 };
@@ -78,6 +81,12 @@ class CanBridge {
   //! sensor frames with random payloads. Never the stepped-time or command bands (the
   //! fault tests fsw's input checks, not its clock).
   std::vector<socketcan::Frame> garbage(std::size_t n, plant::RandomStream& stream);
+  //! The error frames of an error_frames fault: what a CAN controller reports (protocol
+  //! violation, error-passive, bus-off), which every node with an error filter receives.
+  std::vector<socketcan::Frame> error_frames(const plant::BusErrorBurst& burst);
+  //! After step k's tick, what a step_tick fault adds: the same tick again, or step k-1's
+  //! (time previous_time_s) as a bus that reorders would deliver it.
+  socketcan::Frame tick_fault(plant::TickFault fault, std::uint32_t step, double time_s, double previous_time_s);
 
   //! Handles one received frame; an ack is written to *ack.
   FrameOutcome handle(const socketcan::Frame& frame, plant::Plant& plant, StepAck* ack);

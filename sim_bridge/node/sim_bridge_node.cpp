@@ -260,6 +260,9 @@ class Node {
     if (garbage > 0) {
       for (const auto& f : bridge_.garbage(garbage, garbage_stream_)) frames.push_back(f);
     }
+    for (const plant::BusErrorBurst& burst : plant_.bus_error_frames()) {
+      for (const auto& f : bridge_.error_frames(burst)) frames.push_back(f);
+    }
     return frames;
   }
 
@@ -373,6 +376,10 @@ class Node {
       // (b) this step's sensor frames, then the tick.
       std::vector<socketcan::Frame> frames = step_frames();
       frames.push_back(bridge_.step_tick(k, plant_.time_s()));
+      if (const auto fault = plant_.tick_fault()) {
+        frames.push_back(bridge_.tick_fault(*fault, k, plant_.time_s(), previous_tick_time_s_));
+      }
+      previous_tick_time_s_ = plant_.time_s();
       add(wall_.sensors_s, t);
       if (!send_all(frames)) return kExitBus;
       add(wall_.send_s, t);
@@ -435,7 +442,9 @@ class Node {
       << ", \"out_of_range\": " << c.out_of_range << ", \"not_for_mission\": " << c.not_for_mission
       << ", \"unexpected\": " << c.unexpected << ", \"sent\": " << c.sent
       << ", \"send_failed\": " << c.send_failed << ", \"encode_failed\": " << c.encode_failed
-      << ", \"garbage_sent\": " << c.garbage_sent << "}, \"realtime_overruns\": " << overruns_
+      << ", \"garbage_sent\": " << c.garbage_sent << ", \"error_frames_sent\": " << c.error_frames_sent
+      << ", \"ticks_duplicated\": " << c.ticks_duplicated << ", \"ticks_stale\": " << c.ticks_stale
+      << "}, \"realtime_overruns\": " << overruns_
       << ", \"step_resends\": " << resends_ << ", \"steps_resent\": " << steps_resent_
       << ", \"step_wall_s\": {\"plant\": " << wall_.plant_s << ", \"sensors\": " << wall_.sensors_s << ", \"send\": " << wall_.send_s
       << ", \"publish\": " << wall_.publish_s << ", \"wait_fsw\": " << wall_.wait_fsw_s
@@ -472,6 +481,7 @@ class Node {
   std::uint64_t overruns_ = 0;
   std::uint64_t resends_ = 0;       //!< stepped: a step's frames sent again (no ack from fsw)
   std::uint64_t steps_resent_ = 0;  //!< ... in this many steps
+  double previous_tick_time_s_ = 0.0;  //!< the last step's tick time (a stale step_tick fault sends it)
   //! Stepped mode: wall time in each phase of the step loop, summed over steps 1.. [s].
   struct StepWall {
     double plant_s = 0.0;      //!< plant_.advance(): the physics of one step

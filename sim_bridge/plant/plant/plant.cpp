@@ -143,6 +143,8 @@ Plant::Plant(const Scenario& scenario, const PlantConfig& dynamics)
         if (!hall_) throw ConfigError(field + ".target: mission " + scenario.mission + " has no hall_thruster");
         break;
       case FaultType::bus_garbage:
+      case FaultType::error_frames:
+      case FaultType::step_tick:
         break;
     }
     faults_.push_back(f);
@@ -317,6 +319,23 @@ std::size_t Plant::bus_garbage_frames() const {
     if (f.type == FaultType::bus_garbage && f.active_at(time_s(), time_slack_s())) n += f.frames_per_step;
   }
   return n;
+}
+
+std::vector<BusErrorBurst> Plant::bus_error_frames() const {
+  std::vector<BusErrorBurst> out;
+  for (const FaultSpec& f : faults_) {
+    if (f.type == FaultType::error_frames && f.active_at(time_s(), time_slack_s())) {
+      out.push_back({f.bus_error, f.frames_per_step});
+    }
+  }
+  return out;
+}
+
+std::optional<TickFault> Plant::tick_fault() const {
+  for (const FaultSpec& f : faults_) {
+    if (f.type == FaultType::step_tick && f.active_at(time_s(), time_slack_s())) return f.tick;
+  }
+  return std::nullopt;
 }
 
 }  // namespace pixelrig::plant

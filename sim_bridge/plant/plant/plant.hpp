@@ -87,6 +87,12 @@ struct RunTotals {
 };
 
 //! Counts for the run's final summary.
+//! An error_frames fault's frames of one step.
+struct BusErrorBurst {
+  BusError error = BusError::protocol;
+  std::size_t frames = 0;
+};
+
 struct PlantCounters {
   std::uint64_t dups_rejected_unknown_pixel = 0;
   std::uint64_t dups_rejected_power = 0;
@@ -151,6 +157,10 @@ class Plant {
   double cone_sn_firing() const { return cone_sn_firing_; }
   //! Malformed frames the node puts on the bus at t_k (sum of active bus_garbage faults).
   std::size_t bus_garbage_frames() const;
+  //! Error frames the node puts on the bus at t_k (one entry per active error_frames fault).
+  std::vector<BusErrorBurst> bus_error_frames() const;
+  //! What the node sends after step k's tick (an active step_tick fault), if anything.
+  std::optional<TickFault> tick_fault() const;
 
  private:
   void apply_actuator_faults();

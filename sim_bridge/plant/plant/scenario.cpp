@@ -20,7 +20,8 @@ constexpr FaultName kFaultNames[] = {
     {"sensor_stuck", FaultType::sensor_stuck},       {"sensor_dropout", FaultType::sensor_dropout},
     {"noise_burst", FaultType::noise_burst},         {"pixel_failure", FaultType::pixel_failure},
     {"thruster_failure", FaultType::thruster_failure}, {"bus_garbage", FaultType::bus_garbage},
-    {"frame_loss", FaultType::frame_loss},
+    {"frame_loss", FaultType::frame_loss},           {"error_frames", FaultType::error_frames},
+    {"step_tick", FaultType::step_tick},
 };
 
 FaultSpec read_fault(const ConfigNode& f, double duration_s) {
@@ -35,7 +36,7 @@ FaultSpec read_fault(const ConfigNode& f, double duration_s) {
   }
   if (!known) {
     f.fail("type", "unknown fault '" + type + "' (sensor_stuck, sensor_dropout, noise_burst, "
-                   "pixel_failure, thruster_failure, bus_garbage, frame_loss)");
+                   "pixel_failure, thruster_failure, bus_garbage, frame_loss, error_frames, step_tick)");
   }
   s.start_s = f.number("start_s", Range::closed(0.0, duration_s));
   if (f.has_value("duration_s")) {
@@ -80,6 +81,36 @@ FaultSpec read_fault(const ConfigNode& f, double duration_s) {
       s.frames_per_step = static_cast<std::size_t>(
           f.has_value("frames_per_step") ? f.whole("frames_per_step", 1, 1000) : 20);
       break;
+    case FaultType::error_frames: {
+      s.target = f.text_or("target", "bus");
+      if (s.target != "bus") f.fail("target", "must be bus, got '" + s.target + "'");
+      s.frames_per_step = static_cast<std::size_t>(
+          f.has_value("frames_per_step") ? f.whole("frames_per_step", 1, 1000) : 1);
+      const std::string error = f.text_or("error", "protocol");
+      if (error == "protocol") {
+        s.bus_error = BusError::protocol;
+      } else if (error == "controller") {
+        s.bus_error = BusError::controller;
+      } else if (error == "bus_off") {
+        s.bus_error = BusError::bus_off;
+      } else {
+        f.fail("error", "must be protocol, controller or bus_off, got '" + error + "'");
+      }
+      break;
+    }
+    case FaultType::step_tick: {
+      s.target = f.text_or("target", "bus");
+      if (s.target != "bus") f.fail("target", "must be bus, got '" + s.target + "'");
+      const std::string tick = f.text("tick");
+      if (tick == "duplicate") {
+        s.tick = TickFault::duplicate;
+      } else if (tick == "stale") {
+        s.tick = TickFault::stale;
+      } else {
+        f.fail("tick", "must be duplicate or stale, got '" + tick + "'");
+      }
+      break;
+    }
   }
   return s;
 }

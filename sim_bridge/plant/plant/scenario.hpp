@@ -44,7 +44,14 @@ enum class FaultType : std::uint8_t {
   thruster_failure,  //!< target: hall_thruster: no thrust while active
   bus_garbage,       //!< target: bus; the node sends frames_per_step malformed frames
   frame_loss,        //!< target: a sensor; each of its frames is lost with `probability`
+  error_frames,      //!< target: bus; the node sends frames_per_step error frames of class `error`
+  step_tick,         //!< target: bus; after each step's tick, that tick again (`tick`: duplicate)
+                     //!< or the step before's (stale), as a bus that repeats or reorders
 };
+//! The CAN error class an error_frames fault sends (the controller's report a receiver sees).
+enum class BusError : std::uint8_t { protocol, controller, bus_off };
+//! What a step_tick fault sends after the step's own tick.
+enum class TickFault : std::uint8_t { duplicate, stale };
 const char* fault_type_name(FaultType type);
 
 struct FaultSpec {
@@ -57,6 +64,8 @@ struct FaultSpec {
   std::optional<std::size_t> pixel;                            //!< nullopt: a random one
   std::size_t frames_per_step = 20;                            //!< bus_garbage
   double probability = 0.0;                                    //!< frame_loss, (0, 1]
+  BusError bus_error = BusError::protocol;                     //!< error_frames
+  TickFault tick = TickFault::duplicate;                       //!< step_tick
   //! Active at t_s; slack_s absorbs the rounding of accumulated step times (the plant
   //! passes 1e-3 of a step, so a fault starts exactly at the step its start_s names).
   bool active_at(double t_s, double slack_s = 0.0) const {
