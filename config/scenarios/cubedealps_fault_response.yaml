@@ -1,6 +1,10 @@
-# Cube-de-ALPS under faults, flown by fsw over CAN: a burst of garbage frames, a dead pixel,
-# a gyro that drops out, a Faraday cup that freezes. What is designed (firmware/fsw/README.md):
-# garbage is counted and ignored (the mode holds); a dead pixel only thins its quadrant
+# Cube-de-ALPS under faults, flown by fsw over CAN: a burst of garbage frames, controller
+# errors and a bus-off, a step clock that repeats and reorders, a dead pixel, a gyro that
+# drops out, a Faraday cup that freezes. What is designed (firmware/fsw/README.md):
+# garbage is counted and ignored (the mode holds); a controller error is counted, latches
+# the bus fault bit and is reported (BusError) while the flight goes on; a repeated tick is
+# answered with the same ack and never runs the cycle twice; a tick from before is
+# rejected (TickRejected); a dead pixel only thins its quadrant
 # (firing goes on); a failed gyro or cup sends vat_deorbit to safe, which disarms, and
 # nothing fires until the ground re-arms; a forged telecommand is refused (BadMac) and
 # changes nothing. The criteria check each of these.
@@ -26,6 +30,13 @@ output:
 faults:
   - {type: pixel_failure, target: vat_grid, face: 0, pixel: random, start_s: 0.0}
   - {type: bus_garbage, target: bus, start_s: 20.0, duration_s: 2.0, frames_per_step: 20}
+  # What the CAN controllers report: 5 protocol errors a step for 1 s, then one bus-off.
+  - {type: error_frames, target: bus, start_s: 30.0, duration_s: 1.0, frames_per_step: 5, error: protocol}
+  - {type: error_frames, target: bus, start_s: 35.0, duration_s: 0.1, error: bus_off}
+  # A bus that repeats, then reorders the step clock: each step's tick twice for 2 s, then
+  # after each step's tick the step before's, for 2 s.
+  - {type: step_tick, target: bus, start_s: 40.0, duration_s: 2.0, tick: duplicate}
+  - {type: step_tick, target: bus, start_s: 45.0, duration_s: 2.0, tick: stale}
   - {type: sensor_dropout, target: gyro, start_s: 60.0, duration_s: 20.0}
   # Frozen ("stuck high" when it froze in the cone): the same reading and counter again.
   - {type: sensor_stuck, target: faraday_cup, start_s: 150.0, duration_s: 30.0}
@@ -48,8 +59,25 @@ criteria:
     check: telemetry_at_least         # fsw counted the garbage (unknown identifiers)
     signal: HkCounters.unknown_id
     min: 100
+  - name: bus_errors_reported
+    check: event_reported             # the protocol errors at 30 s (one report a second
+    event: BusError                   # while they come) and the bus-off at 35 s
+    min: 2
+    after_s: 30.0
+    until_s: 37.0
+  - name: stale_ticks_rejected
+    check: event_reported             # 20 steps of a tick from the step before, each rejected
+    event: TickRejected               # (TickRejected's argument: rejected since the last report)
+    count: argument_sum
+    min: 20
+    after_s: 45.0
+    until_s: 49.0
+  - name: repeated_ticks_answered
+    check: plant_counter_at_least     # each repeated tick got the same StepAck again, which
+    counter: frames.stale_acks        # the plant, already past it, counts as stale (>= 20)
+    min: 20
   - name: garbage_ignored
-    check: mode_reached               # ... and kept flying through it
+    check: mode_reached               # ... and kept flying through it (and through the bus faults)
     mode: VatDeorbit
     after_s: 15.0
     within_s: 2.0

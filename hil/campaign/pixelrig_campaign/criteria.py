@@ -504,6 +504,31 @@ def telemetry_at_least(ctx, c):
     return v, f">= {mn:g}", "", v >= mn, f"{frame}.{signal} (ground store, downlink)"
 
 
+def event_reported(ctx, c):
+    """fsw reported the named event (firmware/fsw/telemetry/events.def) in [after_s, until_s]:
+    at least min times (count: events), or with arguments summing to at least min (count:
+    argument_sum, for the events that report a count since the last one, as TickRejected)."""
+    from .rig import RigError
+    from .verify_target import event_ids
+    name = _p(c, "event", kind=str)
+    try:
+        (event_id,) = event_ids([name])
+    except RigError as e:
+        raise CriterionError(f"criterion '{c['name']}': event: {e}") from None
+    count = _p(c, "count", "events", kind=str)
+    if count not in ("events", "argument_sum"):
+        raise CriterionError(f"criterion '{c['name']}': count: must be events or argument_sum, got {count!r}")
+    after, until = _p(c, "after_s", 0.0), _p(c, "until_s", math.inf)
+    s = _series(ctx, "Event", "event_id")
+    t, ids, args = np.asarray(s.t_s), s.array("event_id"), s.array("argument")
+    mine = (ids == event_id) & (t >= after) & (t <= until)
+    v = float(mine.sum()) if count == "events" else float(args[mine].sum())
+    mn = _p(c, "min")
+    what = "events" if count == "events" else "summed arguments"
+    window = f" in [{after:g}, {until:g}] s" if (after > 0 or math.isfinite(until)) else ""
+    return v, f">= {mn:g}", "", v >= mn, f"{name} {what}{window} (ground store, Event frames)"
+
+
 def plant_counter_at_least(ctx, c):
     """A count of sim_bridge's final summary (frames.sent, sensor_faults.gyro.dropped, ...)."""
     path = _p(c, "counter", kind=str)
@@ -635,7 +660,7 @@ def _resolve(mission, value):
 
 CHECKS = {f.__name__: f for f in (rate_below, rate_drop, total_at_most, total_at_least, truth_min_at_most, fraction_at_most,
                                    firing_fraction_vs_averaged, along_track_impulse_vs_averaged, face_share,
-                                   mode_reached, no_firing_after_mode, telecommand_refused, telemetry_at_least,
+                                   mode_reached, no_firing_after_mode, telecommand_refused, telemetry_at_least, event_reported,
                                    plant_counter_at_least, propellant_vs_burn, altitude_band,
                                    nadir_pointing_error, drag_compensated, dups_energy_vs_equations, rig_faults_survived)}
 

@@ -210,7 +210,9 @@ class Rig:
             # is sim_bridge's own (a recorder idles at a fifth of a VM core).
             self._start("rosbag", ["/usr/lib/rosbag/record", "--quiet", "--min-space", "50M",
                                    "-O", self.cage_bag_path, "/cage/status"])
-        self._start("candump", ["candump", "-L", self.interface], stdout_path=self.bus_log_path)
+        # Every frame, and the controllers' error frames too (",#FFFFFFFF": the error mask; the
+        # plant's error_frames faults put them on the bus, and they are fsw's input).
+        self._start("candump", ["candump", "-L", f"{self.interface},#FFFFFFFF"], stdout_path=self.bus_log_path)
         dds = ["--domain", self.dds_domain]
         self._start("ground_link", [self.prog["ground_link"], "--can", self.interface] + dds)
         self._start("ground_recorder", [self.prog["ground_recorder"], "--store", self.store_path, "--dds"] + dds)

@@ -193,6 +193,7 @@ CRITERION_KEYS = {
     "no_firing_after_mode": (("mode",), ("after_s", "grace_s", "until_s")),
     "telecommand_refused": (("command",), ("result", "after_s", "until_s", "max_silence_s")),
     "telemetry_at_least": (("signal", "min"), ()),
+    "event_reported": (("event", "min"), ("count", "after_s", "until_s")),
     "rig_faults_survived": (("max_recover_s",), ()),
     "plant_counter_at_least": (("counter", "min"), ()),
     "propellant_vs_burn": (("rel_tolerance",), ()),
@@ -203,7 +204,7 @@ CRITERION_KEYS = {
 }
 COMMON_CRITERION_KEYS = ("name", "check", "unit", "needs_run", "description")
 TEXT_KEYS = ("column", "of", "mode", "after_telecommand", "command", "result", "signal", "counter", "unit",
-             "description")
+             "description", "event", "count")
 TIME_KEYS = ("by_s", "window_s", "from_s", "to_s", "after_s", "until_s", "within_s", "max_silence_s", "grace_s",
              "max_recover_s")
 
@@ -240,6 +241,15 @@ def _check_criterion(where, c, telecommands):
         raise ScenarioError(f"{here}: result: '{c['result']}' is not one of {', '.join(TC_RESULTS.values())}")
     if "signal" in c:   # judged "nothing to judge" after the flight if the bus has no such signal
         _check_signal(here, c["signal"])
+    if "event" in c:    # fsw's one event table
+        from .verify_target import event_ids
+        from .rig import RigError
+        try:
+            event_ids([c["event"]])
+        except RigError as e:
+            raise ScenarioError(f"{here}: event: {e}") from None
+    if c.get("count", "events") not in ("events", "argument_sum"):
+        raise ScenarioError(f"{here}: count: must be events or argument_sum, got {c['count']!r}")
     # The telecommand a criterion judges must be one the scenario sends (criteria.py's
     # _telecommand_index, with the same rule: the first of that name at or after after_s).
     for key, hostile in (("after_telecommand", False), ("command", True)):
@@ -267,7 +277,10 @@ def _check_signal(here, text):
 
 FAULT_TARGETS = {"sensor_stuck": SENSORS, "sensor_dropout": SENSORS, "noise_burst": SENSORS,
                  "pixel_failure": ("vat_grid", "dups_grid"), "thruster_failure": ("hall_thruster",),
-                 "bus_garbage": ("bus",), "frame_loss": SENSORS}
+                 "bus_garbage": ("bus",), "frame_loss": SENSORS, "error_frames": ("bus",), "step_tick": ("bus",)}
+BUS_FAULTS = ("bus_garbage", "error_frames", "step_tick")   # their target defaults to the bus
+FAULT_CHOICES = {"error_frames": ("error", ("protocol", "controller", "bus_off"), "protocol"),
+                 "step_tick": ("tick", ("duplicate", "stale"), None)}   # kind: (key, values, default)
 
 
 def _check_fault(where, f, duration_s):
@@ -278,7 +291,7 @@ def _check_fault(where, f, duration_s):
     kind = f.get("type")
     if kind not in FAULT_TARGETS:
         raise ScenarioError(f"{where}: type: unknown fault {kind!r} ({', '.join(FAULT_TARGETS)})")
-    target = f.get("target", "bus" if kind == "bus_garbage" else None)
+    target = f.get("target", "bus" if kind in BUS_FAULTS else None)
     if target not in FAULT_TARGETS[kind]:
         raise ScenarioError(f"{where}: target: {target!r} is not one of {', '.join(FAULT_TARGETS[kind])}")
     if "start_s" not in f:
@@ -288,6 +301,12 @@ def _check_fault(where, f, duration_s):
         _finite(where, "duration_s", f["duration_s"], 0.0, MAX_DURATION_S, lo_open=True)
     if "noise_scale" in f:
         _finite(where, "noise_scale", f["noise_scale"], 0.0, 1e6)
+    if kind in FAULT_CHOICES:
+        key, values, default = FAULT_CHOICES[kind]
+        if key not in f and default is None:
+            raise ScenarioError(f"{where}: {key}: missing ({kind} needs one of {', '.join(values)})")
+        if f.get(key, default) not in values:
+            raise ScenarioError(f"{where}: {key}: must be one of {', '.join(values)}, got {f[key]!r}")
     if kind == "frame_loss":
         if "probability" not in f:
             raise ScenarioError(f"{where}: probability: missing (frame_loss loses each frame with it)")

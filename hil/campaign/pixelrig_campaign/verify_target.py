@@ -66,8 +66,33 @@ def fsw_frame_ids(db):
 
 @dataclass
 class Recording:
-    inputs: list          # [(arbitration_id, data bytes)] in bus order, StepTicks included
+    inputs: list          # [(arbitration_id, data bytes, error frame)] in bus order, StepTicks included
     recorded_output: list  # what fsw sent in the run [(id, data)]
+
+
+CAN_ERR_FLAG, CAN_ERR_MASK = 0x20000000, 0x1FFFFFFF   # linux/can.h
+
+
+def bus_log_frames(path):
+    """(id, data, error) of each frame line of a candump -L log, in order. An error frame
+    (CAN_ERR_FLAG in its identifier: the rig's error_frames faults) keeps its class bits as
+    id; python-can's reader would take it for an extended data frame. RigError names a line
+    that is not a frame line."""
+    with open(path, errors="replace") as f:
+        for number, line in enumerate(f, 1):
+            parts = line.split()
+            if not parts:
+                continue
+            ident, sep, data = parts[2].partition("#") if len(parts) >= 3 else ("", "", "")
+            try:
+                if not sep:
+                    raise ValueError("no '#'")
+                can_id = int(ident, 16)
+                payload = b"" if data.startswith("R") else bytes.fromhex(data)
+            except ValueError as e:
+                raise RigError(f"{path} line {number}: malformed bus log line ({e}): {line.strip()[:80]!r}") from None
+            error = bool(can_id & CAN_ERR_FLAG)
+            yield can_id & CAN_ERR_MASK, payload, error
 
 
 def read_bus_log(path):
@@ -79,17 +104,23 @@ def read_bus_log(path):
     path = Path(path)
     if not path.exists() or path.stat().st_size == 0:
         raise RigError(f"{path}: no bus log to replay")
-    try:
-        for msg in can.CanutilsLogReader(str(path)):
-            item = (msg.arbitration_id, bytes(msg.data))
-            if msg.arbitration_id == step_ack:
-                # fsw's and the cage's acks share the identifier; only fsw's are its output
-                if db.decode_message(step_ack, item[1], decode_choices=False).get("participant") == FSW_PARTICIPANT:
-                    outputs.append(item)
-                continue
-            (outputs if msg.arbitration_id in fsw_ids else inputs).append(item)
-    except (ValueError, IndexError) as e:
-        raise RigError(f"{path}: malformed bus log: {e}") from None
+    for can_id, data, error in bus_log_frames(path):
+        if error:
+            inputs.append((can_id, data, True))      # what the controllers reported: fsw's input
+            continue
+        if can_id == step_ack:
+            # fsw's and the cage's acks share the identifier; only fsw's are its output
+            try:
+                participant = db.decode_message(step_ack, data, decode_choices=False).get("participant")
+            except Exception as e:
+                raise RigError(f"{path}: a StepAck that does not decode ({e})") from None
+            if participant == FSW_PARTICIPANT:
+                outputs.append((can_id, data))
+            continue
+        if can_id in fsw_ids:
+            outputs.append((can_id, data))
+        else:
+            inputs.append((can_id, data, False))
     return Recording(inputs, outputs)
 
 
@@ -118,12 +149,16 @@ def replay_into_fsw(recording, fsw_argv, interface, work, timeout_s=30.0, progre
     t0 = time.monotonic()
     try:
         wait_log(child, "fsw: ready", 180)
-        step = -1
-        for n, (fid, data) in enumerate(recording.inputs):
-            bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=fid > 0x7FF))
-            if fid != tick_id:
+        step = acked = -1
+        for n, (fid, data, error) in enumerate(recording.inputs):
+            bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=fid > 0x7FF and not error,
+                                 is_error_frame=error))
+            if fid != tick_id or error:
                 continue
-            step = int(db.decode_message(tick_id, data)["step"])
+            tick_step = int(db.decode_message(tick_id, data)["step"])
+            if tick_step < acked:
+                continue     # a tick from before (a step_tick fault): fsw rejects it and answers nothing
+            step = tick_step   # a repeated tick (the same step) is answered with the same ack again
             deadline = time.monotonic() + timeout_s
             while True:
                 msg = bus.recv(timeout=max(0.0, deadline - time.monotonic()))
@@ -136,6 +171,7 @@ def replay_into_fsw(recording, fsw_argv, interface, work, timeout_s=30.0, progre
                 item = (step, msg.arbitration_id, bytes(msg.data))
                 out.frames.append(item)
                 if msg.arbitration_id == ack_id and db.decode_message(ack_id, item[2], decode_choices=False)["step"] == step:
+                    acked = step
                     break
             out.steps += 1
             if progress and out.steps % 500 == 0:

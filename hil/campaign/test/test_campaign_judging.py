@@ -176,7 +176,7 @@ def test_interval95_of_known_samples():
 
 def test_a_cut_run_leaves_out_the_faults_after_its_end():
     sc = scenario.load("cubedealps_fault_response", duration_s=70.0)
-    assert [f["target"] for f in sc.data["faults"]] == ["vat_grid", "bus", "gyro"]
+    assert [f["target"] for f in sc.data["faults"]] == ["vat_grid", "bus", "bus", "bus", "bus", "bus", "gyro"]
     assert sc.faults_left_out == ["sensor_stuck on faraday_cup at 150.0 s"]
     # ... and the criteria it cannot judge, each with why
     assert "gyro_dropout_goes_safe" not in [c["name"] for c in sc.criteria]

@@ -170,6 +170,27 @@ def telemetry_at_least_cases():
     return {PASS: (ctx(run(), counted), c), FAIL: (ctx(run(), missed), c), NOTHING: (ctx(run()), c)}
 
 
+def event_reported_cases():
+    # TickRejected is event 18, BusError 23 (events.def). Each Event frame: id and argument.
+    def events(*rows):
+        return {"Event": Series(t_s=[r[0] for r in rows], values={"event_id": [float(r[1]) for r in rows],
+                                                                   "argument": [float(r[2]) for r in rows]})}
+    c = {"event": "TickRejected", "count": "argument_sum", "min": 20, "after_s": 45.0, "until_s": 49.0}
+    # 10 + 10 in the window; 30 more before it, and a BusError of 40 in it, count for nothing.
+    rejected = events((20.0, 18, 30), (46.0, 18, 10), (47.0, 23, 40), (48.0, 18, 10))
+    too_few = events((20.0, 18, 30), (46.0, 18, 10), (47.0, 23, 40))
+    return {PASS: (ctx(run(), rejected), c), FAIL: (ctx(run(), too_few), c), NOTHING: (ctx(run()), c)}
+
+
+def test_event_reported_counts_events_by_default():
+    from pixelrig_campaign.records import Series
+    ev = {"Event": Series(t_s=[31.0, 32.0, 35.5], values={"event_id": [23.0, 23.0, 18.0], "argument": [9.0] * 3})}
+    c = {"name": "x", "event": "BusError", "min": 2, "after_s": 30.0, "until_s": 37.0}
+    assert criteria.event_reported(ctx(run(), ev), c)[0] == 2.0
+    with pytest.raises(criteria.CriterionError, match="no event Nonsense"):
+        criteria.event_reported(ctx(run(), ev), dict(c, event="Nonsense"))
+
+
 def plant_counter_at_least_cases():
     c = {"counter": "frames.bad", "min": 100}
     return {PASS: (ctx(run(), summary={"frames": {"bad": 800}}), c),
@@ -335,6 +356,7 @@ CASES = {"rig_faults_survived": rig_faults_cases, "rate_below": rate_below_cases
          "along_track_impulse_vs_averaged": along_track_impulse_vs_averaged_cases, "face_share": face_share_cases,
          "mode_reached": mode_reached_cases, "no_firing_after_mode": no_firing_after_mode_cases,
          "telecommand_refused": telecommand_refused_cases, "telemetry_at_least": telemetry_at_least_cases,
+         "event_reported": event_reported_cases,
          "plant_counter_at_least": plant_counter_at_least_cases, "propellant_vs_burn": propellant_vs_burn_cases,
          "altitude_band": altitude_band_cases, "nadir_pointing_error": nadir_pointing_error_cases,
          "drag_compensated": drag_compensated_cases, "dups_energy_vs_equations": dups_energy_cases}

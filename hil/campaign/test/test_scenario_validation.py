@@ -186,7 +186,8 @@ def test_a_fault_the_plant_would_refuse_is_refused_on_loading(tmp_path, fault, m
 
 def test_a_cut_run_still_leaves_out_the_faults_after_its_end():
     sc = scenario.load(BASE, duration_s=70.0)
-    assert [f["type"] for f in sc.data["faults"]] == ["pixel_failure", "bus_garbage", "sensor_dropout"]
+    assert [f["type"] for f in sc.data["faults"]] == ["pixel_failure", "bus_garbage", "error_frames", "error_frames",
+                                                      "step_tick", "step_tick", "sensor_dropout"]
     assert sc.faults_left_out == ["sensor_stuck on faraday_cup at 150.0 s"]
 
 

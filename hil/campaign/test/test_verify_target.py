@@ -2,6 +2,8 @@
 frame that differs in a decision, and must not be fooled by timing signals or identity."""
 from pixelrig_msgs import codec
 
+import pytest
+
 from pixelrig_campaign import verify_target as vt
 
 
@@ -63,11 +65,14 @@ def test_the_bus_log_splits_into_fsw_input_and_output(tmp_path):
                       frame("VatCommand", sequence=1), frame("StepAck", step=1, participant=1)):
         lines.append(f"(1700000000.{len(lines):06d}) vcan0 {fid:03X}#{data.hex().upper()}")
     lines.append("(1700000000.000009) vcan0 7F0#DEAD")                # garbage: fsw's input too
+    lines.append("(1700000000.000010) vcan0 20000040#0000000000000000")  # a bus-off, as candump logs it
     log = tmp_path / "bus.log"
     log.write_text("\n".join(lines) + "\n")
     rec = vt.read_bus_log(log)
-    names = [codec.message(f).name if f != 0x7F0 else "garbage" for f, _ in rec.inputs]
+    names = [codec.message(f).name if f != 0x7F0 else "garbage" for f, _, error in rec.inputs if not error]
     assert names == ["GyroRates", "StepTick", "garbage"]
+    # The error frame is fsw's input too, with its class (CAN_ERR_BUSOFF), not a data frame.
+    assert [(f, error) for f, _, error in rec.inputs][-1] == (0x40, True)
     assert [codec.message(f).name for f, _ in rec.recorded_output] == ["VatCommand", "StepAck"]
 
 
@@ -89,3 +94,10 @@ def test_an_overrun_is_the_machine_not_a_decision_but_other_faults_and_events_ar
                          (10, frame("HkMode", mode=1, faults=0)), (20, frame("Event", event_id=4, sequence=3)))
     c = vt.compare(host, other_event)
     assert not c.identical and "Event.event_id" in c.first_difference
+
+
+def test_a_line_that_is_not_a_frame_line_is_named(tmp_path):
+    log = tmp_path / "bus.log"
+    log.write_text("(1700000000.000001) vcan0 123#11\n(1700000000.000002) vcan0 12Z#11\n")
+    with pytest.raises(vt.RigError, match=r"bus.log line 2: malformed bus log line"):
+        vt.read_bus_log(log)
