@@ -5,11 +5,10 @@ qemu-aarch64), and every frame each of them sends compared.
 The recording is the run's bus log (candump -L: every frame on the bus, in the order fsw saw
 them). Its input is every frame fsw did not send: the plant's sensor and status frames and
 ticks, the cage's magnetometer, telecommands from the ground link, injected garbage and error
-frames (a stale tick injected by a step_tick fault is sent and not waited for: fsw
-answers nothing). The
-replayer sends them in their recorded order and, at each StepTick, waits for fsw's StepAck
-of that step before going on (stepped, as the plant does), so neither build ever sees an
-input earlier or later than in the run. fsw starts fresh (an empty parameter file) with the
+frames. The replayer sends them in their recorded order and, at each StepTick, waits for
+fsw's StepAck of that step before going on (stepped, as the plant does), so neither build
+ever sees an input earlier or later than in the run. A stale tick (a step_tick fault) is
+sent and not waited for: fsw answers nothing to it. fsw starts fresh (an empty parameter file) with the
 run's mission file and the bundle's fsw configuration for both builds: only the binary
 differs.
 
