@@ -293,8 +293,9 @@ def cmd_verify_target(args, argv):
         except RigError as e:
             rows.append((r.name, "-", "-", "-", "-", f"replay failed: {e}"))
             continue
+        left_out = f" ({rec.error_frames_left_out} error frames left out)" if rec.error_frames_left_out else ""
         rows.append((r.name, str(host.steps), str(c.frames), f"{host.wall_s:.0f}/{target.wall_s:.0f}",
-                     "identical" if c.identical else "DIFFER", c.first_difference))
+                     "identical" if c.identical else "DIFFER", c.first_difference + left_out))
     head = ("run", "steps", "frames", "wall s host/target", "verdict", "first difference")
     widths = [max(len(x[i]) for x in rows + [head]) for i in range(5)]
     print(f"verify-target: {bundle.name} (aarch64 under qemu-aarch64) against the host build {host_fsw}")

@@ -69,6 +69,11 @@ def fsw_frame_ids(db):
 class Recording:
     inputs: list          # [(arbitration_id, data bytes, error frame)] in bus order, StepTicks included
     recorded_output: list  # what fsw sent in the run [(id, data)]
+    error_frames_left_out: int = 0   # see verify_run
+
+    def without_error_frames(self):
+        kept = [f for f in self.inputs if not f[2]]
+        return Recording(kept, self.recorded_output, len(self.inputs) - len(kept))
 
 
 CAN_ERR_FLAG, CAN_ERR_MASK = 0x20000000, 0x1FFFFFFF   # linux/can.h
@@ -261,7 +266,13 @@ def verify_run(run_folder, host_fsw, bundle_path, interface="vcan1", progress=pr
     from .flight_build import prepare
     run_folder = Path(run_folder)
     summary = json.loads((run_folder / "summary.json").read_text())
-    recording = read_bus_log(run_folder / "bus.log")
+    # qemu-user refuses the CAN error filter (socketcan.hpp, error_frames_reported), so the
+    # target under it cannot receive the controllers' error frames a bus fault put on the
+    # bus. Both builds are replayed without them, and the report says how many were left out.
+    recording = read_bus_log(run_folder / "bus.log").without_error_frames()
+    if recording.error_frames_left_out:
+        progress(f"verify-target: {summary['scenario']}: {recording.error_frames_left_out} error frames left out of "
+                 f"both replays (the target under qemu-aarch64 cannot receive them)")
     work = Path(tempfile.mkdtemp(prefix="pixelrig-verify-"))
     target_build = prepare(f"bundle:{bundle_path}", work / "target", host_fsw)
     args = fsw_args(run_folder, summary["mission"], target_build.fsw_config.parent.parent)

@@ -73,6 +73,9 @@ def test_the_bus_log_splits_into_fsw_input_and_output(tmp_path):
     assert names == ["GyroRates", "StepTick", "garbage"]
     # The error frame is fsw's input too, with its class (CAN_ERR_BUSOFF), not a data frame.
     assert [(f, error) for f, _, error in rec.inputs][-1] == (0x40, True)
+    # qemu-user cannot receive it: both replays go without, and say how many were left out.
+    kept = rec.without_error_frames()
+    assert kept.error_frames_left_out == 1 and [f for f, _, _ in kept.inputs] == [f for f, _, e in rec.inputs if not e]
     assert [codec.message(f).name for f, _ in rec.recorded_output] == ["VatCommand", "StepAck"]
 
 
