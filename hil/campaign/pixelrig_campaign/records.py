@@ -168,13 +168,14 @@ def link_down_windows(store):
         reader = StoreReader(str(store), sources=["dds:downlink"])
     except StoreError:
         return []
+    def bus_time_at(t_ns, pick):
+        reader.start_ns = reader.stop_ns = t_ns  # the one reader, narrowed to that instant
+        frames = [f.origin_ns for f in reader if f.origin_ns]
+        return pick(frames) // 1000 if frames else None
+
     windows = []
     try:
         for gap in reader.gaps(["dds:downlink"]):
-            def bus_time_at(t_ns, pick):
-                frames = [f.origin_ns for f in StoreReader(str(store), start_ns=t_ns, stop_ns=t_ns,
-                                                           sources=["dds:downlink"]) if f.origin_ns]
-                return pick(frames) // 1000 if frames else None
             after = bus_time_at(gap.start_ns, max) if gap.start_ns else None
             before = bus_time_at(gap.end_ns, min)
             windows.append((after if after is not None else -1, before if before is not None else 1 << 62))
