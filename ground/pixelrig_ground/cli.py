@@ -406,6 +406,7 @@ def cmd_show(args):
     shown = 0
     # Where frames are missing, a line says so, in its place in time (schema.sql, gap).
     gaps = reader.gaps(reader.sources)
+    limited = False
     try:
         for f in reader:
             while gaps and gaps[0].end_ns <= f.t_ns:
@@ -419,8 +420,9 @@ def cmd_show(args):
             print(f"{rel:14.6f} {f.source:<13} {d.name or hex(f.can_id):<14} {body}{mark}")
             shown += 1
             if args.limit and shown >= args.limit:
+                limited = True
                 break
-        for g in gaps:
+        for g in [] if limited else gaps:  # after the last frame; past --limit, not shown
             print(f"{'':14} -- {g.describe(first)}")
     except BrokenPipeError:
         return 0

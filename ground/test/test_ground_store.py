@@ -276,6 +276,9 @@ def test_a_recorded_gap_is_shown_in_its_place_and_breaks_a_plotted_line(tmp_path
     at = next(i for i, line in enumerate(lines) if "-- gap in vcan0" in line)
     assert "0.009000 s to 0.020000 s: an unknown number of frames missing" in lines[at], lines[at]
     assert lines[at - 1].split()[0] == "0.009000" and lines[at + 1].split()[0] == "0.020000"
+    # --limit stops before the gap: it is not shown, as the frames after the limit are not.
+    r = run_cli("show", store, "--limit", "5")
+    assert r.returncode == 0 and len(r.stdout.splitlines()) == 5 and "-- gap" not in r.stdout, r.stdout
     series = collect(StoreReader(store), ["HkCycle.cycle_median_us"], gaps=reader.gaps())
     t, v, _ = series["HkCycle.cycle_median_us"]
     nan_at = [i for i, x in enumerate(v) if x != x]
