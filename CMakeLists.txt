@@ -13,6 +13,10 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 # The flight computer only needs the flight code and its tests; the rig's ROS and DDS parts
 # are host-only.
 option(PIXELRIG_FLIGHT_ONLY "Build only firmware/ and msgs/ (cross builds)" ${CMAKE_CROSSCOMPILING})
+# The host-only parts of the rig to build. A preset may take fewer: tsan builds the ground
+# alone beside the flight code (its recorder and DDS link have threads; the ROS nodes would
+# only add uninstrumented roscpp).
+set(PIXELRIG_HOST_PARTS "sim_bridge;hil;ground" CACHE STRING "Host-only parts to build (of sim_bridge;hil;ground)")
 option(PIXELRIG_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PIXELRIG_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 # libFuzzer targets (tests/fuzz): only the `fuzz` preset sets it, with clang and the
@@ -47,8 +51,8 @@ add_subdirectory(msgs)
 add_subdirectory(firmware)
 if(NOT PIXELRIG_FLIGHT_ONLY)
   add_subdirectory(bus)
-  # Host-only parts of the rig; each folder joins the build once it has a CMakeLists.txt.
-  foreach(part sim_bridge hil ground)
+  # Each folder joins the build once it has a CMakeLists.txt.
+  foreach(part ${PIXELRIG_HOST_PARTS})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
       add_subdirectory(${part})
     endif()

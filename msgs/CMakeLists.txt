@@ -35,6 +35,6 @@ if(PIXELRIG_BUILD_TESTS)
   gtest_discover_tests(msgs_codec_test)
 endif()
 
-if(NOT PIXELRIG_FLIGHT_ONLY)
-  add_subdirectory(ros)
+if(NOT PIXELRIG_FLIGHT_ONLY AND ("sim_bridge" IN_LIST PIXELRIG_HOST_PARTS OR "hil" IN_LIST PIXELRIG_HOST_PARTS))
+  add_subdirectory(ros)  # the ROS messages: only the ROS nodes use them
 endif()

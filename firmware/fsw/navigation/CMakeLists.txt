@@ -15,7 +15,8 @@ if(PIXELRIG_BUILD_TESTS)
   gtest_discover_tests(fsw_navigation_test TEST_PREFIX "fsw_navigation." DISCOVERY_TIMEOUT 60)
   # Against the plant's models: host builds, where sim_bridge/plant is built (its targets
   # are defined after firmware/, hence the folder test; names resolve at generation).
-  if(NOT PIXELRIG_FLIGHT_ONLY AND EXISTS ${PROJECT_SOURCE_DIR}/sim_bridge/plant/geomagnetic/CMakeLists.txt
+  if(NOT PIXELRIG_FLIGHT_ONLY AND "sim_bridge" IN_LIST PIXELRIG_HOST_PARTS
+     AND EXISTS ${PROJECT_SOURCE_DIR}/sim_bridge/plant/geomagnetic/CMakeLists.txt
      AND EXISTS ${PROJECT_SOURCE_DIR}/sim_bridge/plant/ephemeris/CMakeLists.txt)
     add_executable(fsw_navigation_plant_test test/navigation_plant_test.cpp)
     target_link_libraries(fsw_navigation_plant_test PRIVATE fsw_navigation_config plant_earth plant_ephemeris
