@@ -9,7 +9,7 @@ cage_library(cage_coil coil/coil.cpp)
 target_include_directories(cage_coil PUBLIC coil)
 target_link_libraries(cage_coil PUBLIC Eigen3::Eigen)
 
-cage_library(cage_power_supply power_supply/power_supply.cpp)
+cage_library(cage_power_supply power_supply/power_supply.cpp power_supply/supply_watchdog.cpp)
 target_include_directories(cage_power_supply PUBLIC power_supply)
 target_link_libraries(cage_power_supply PUBLIC cage_coil)
 

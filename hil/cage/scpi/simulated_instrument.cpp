@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -32,7 +33,7 @@ std::string canonical(const std::string& header) {
   static const char* const forms[][2] = {{"VOLT", "VOLTAGE"}, {"CURR", "CURRENT"}, {"OUTP", "OUTPUT"},
                                          {"MEAS", "MEASURE"}, {"REL", "RELAY"},    {"POL", "POLARITY"},
                                          {"SYST", "SYSTEM"},  {"ERR", "ERROR"},    {"SOUR", "SOURCE"},
-                                         {"STAT", "STATE"}};
+                                         {"STAT", "STATE"},   {"PROT", "PROTECTION"}, {"DEL", "DELAY"}};
   std::string out;
   std::size_t start = 0;
   const std::string h = upper(header);
@@ -55,6 +56,10 @@ std::string canonical(const std::string& header) {
   }
   return out;
 }
+// The instrument's own clock: a lab supply's watchdog runs whatever the simulation's time does.
+double seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 std::string number(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6f", v);
@@ -74,6 +79,8 @@ std::string SimulatedScpiSupply::execute(const std::string& command) {
   const std::string arg = space == std::string::npos ? "" : upper(trim(c.substr(space)));
   const PowerSupplyLimits& lim = model_.limits();
   std::lock_guard<std::mutex> lock(mutex_);
+  const double now = seconds_now();
+  watchdog_.on_command(now);  // any I/O is the controller being there, as on a lab supply
   if (header == "*IDN?") return "pixelrig,simulated-cage-supply,0,0.1";
   if (header == "*OPC?") return "1";  // commands execute in order: complete on reception
   if (header == "*RST") {
@@ -93,24 +100,52 @@ std::string SimulatedScpiSupply::execute(const std::string& command) {
       model_.set_voltage_limit_v(v);
     } else {
       current_a_ = v;
-      model_.set_current_a(polarity_ * v);
+      if (!watchdog_.tripped()) model_.set_current_a(polarity_ * v);  // tripped: kept for output-on
     }
     return "";
   }
   if (header == "VOLT?") return number(model_.voltage_limit_v());
   if (header == "CURR?") return number(std::fabs(model_.current_setpoint_a()));
   if (header == "OUTP") {
-    if (arg == "ON" || arg == "1") model_.set_output(true);
-    else if (arg == "OFF" || arg == "0") model_.set_output(false);
-    else push_error("-224,\"Illegal parameter value\"");
+    if (arg == "ON" || arg == "1") {
+      if (watchdog_.tripped() || output_opened_by_watchdog_) {
+        watchdog_.on_output_on(now);  // the controller decides to drive again: the trip ends
+        output_opened_by_watchdog_ = false;
+        model_.set_current_a(polarity_ * current_a_);
+        if (log_) log_("watchdog cleared: output on again at " + number(current_a_) + " A");
+      }
+      model_.set_output(true);
+    } else if (arg == "OFF" || arg == "0") {
+      model_.set_output(false);
+    } else {
+      push_error("-224,\"Illegal parameter value\"");
+    }
     return "";
   }
+  if (header == "OUTP:PROT:WDOG" || header == "OUTP:PROT:WDOG:DEL") {
+    SupplyWatchdogSettings w = watchdog_.settings();
+    char* end = nullptr;
+    const double v = std::strtod(arg.c_str(), &end);
+    if (header == "OUTP:PROT:WDOG" && (arg == "ON" || arg == "1" || arg == "OFF" || arg == "0")) {
+      w.enabled = arg == "ON" || arg == "1";
+    } else if (header == "OUTP:PROT:WDOG:DEL" && !arg.empty() && end != arg.c_str() && *end == '\0') {
+      w.delay_s = v;
+    } else {
+      push_error("-224,\"Illegal parameter value\"");
+      return "";
+    }
+    if (!watchdog_.configure(w)) push_error("-222,\"Data out of range\"");
+    return "";
+  }
+  if (header == "OUTP:PROT:WDOG?") return watchdog_.settings().enabled ? "1" : "0";
+  if (header == "OUTP:PROT:WDOG:DEL?") return number(watchdog_.settings().delay_s);
+  if (header == "OUTP:PROT:WDOG:TRIP?") return watchdog_.tripped() ? "1" : "0";
   if (header == "OUTP?") return model_.output_on() ? "1" : "0";
   if (header == "OUTP:REL:POL") {
     if (arg == "NORM" || arg == "NORMAL") polarity_ = 1;
     else if (arg == "REV" || arg == "REVERSE") polarity_ = -1;
     else push_error("-224,\"Illegal parameter value\"");
-    model_.set_current_a(polarity_ * current_a_);
+    if (!watchdog_.tripped()) model_.set_current_a(polarity_ * current_a_);
     return "";
   }
   if (header == "OUTP:REL:POL?") return polarity_ > 0 ? "NORM" : "REV";
@@ -139,6 +174,42 @@ std::string SimulatedScpiSupply::handle(const std::string& line) {
     start = semi + 1;
   }
   return reply;
+}
+
+bool SimulatedScpiSupply::set_watchdog(const SupplyWatchdogSettings& settings) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return watchdog_.configure(settings);
+}
+
+bool SimulatedScpiSupply::watchdog_tripped() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return watchdog_.tripped();
+}
+
+std::uint32_t SimulatedScpiSupply::watchdog_trips() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return watchdog_.trips();
+}
+
+void SimulatedScpiSupply::check_watchdog() {
+  std::string said;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const SupplyWatchdog::Action a = watchdog_.update(seconds_now(), current_a_);
+    if (a.tripped_now) {
+      said = "watchdog tripped: no command for " + number(watchdog_.settings().delay_s) + " s; ramping " +
+             number(current_a_) + " A to zero";
+    }
+    if (watchdog_.tripped() && !output_opened_by_watchdog_) {
+      model_.set_current_a(polarity_ * a.current_a);
+      if (a.open_output) {
+        model_.set_output(false);
+        output_opened_by_watchdog_ = true;
+        said += (said.empty() ? "" : "; ") + std::string("watchdog: at zero, output open");
+      }
+    }
+  }
+  if (!said.empty() && log_) log_(said);
 }
 
 bool SimulatedScpiSupply::start(std::uint16_t port) {
@@ -184,6 +255,7 @@ void SimulatedScpiSupply::serve() {
       buffer.clear();
     }
     drop_ = false;
+    check_watchdog();
     pollfd p[2] = {{listen_fd_, POLLIN, 0}, {client, POLLIN, 0}};
     if (::poll(p, client >= 0 ? 2 : 1, 20) <= 0) continue;
     if (p[0].revents & POLLIN) {

@@ -5,8 +5,10 @@
 //
 // Understood (short or long mnemonics, ';' separated, ':' root): *IDN?, *RST, *OPC?, VOLT <v>,
 // VOLT?, CURR <a>, CURR?, OUTP ON|OFF|1|0, OUTP?, OUTP:REL:POL NORM|REV, OUTP:REL:POL?,
-// MEAS:CURR?, MEAS:VOLT?, SYST:ERR?. Errors queue as SCPI's -113 (undefined header),
-// -222 (data out of range), -224 (illegal parameter value).
+// MEAS:CURR?, MEAS:VOLT?, SYST:ERR?, and the I/O watchdog (power_supply/supply_watchdog.hpp):
+// OUTP:PROT:WDOG ON|OFF, OUTP:PROT:WDOG:DEL <s>, their queries, and OUTP:PROT:WDOG:TRIP?
+// (1 while tripped). Errors queue as SCPI's -113 (undefined header), -222 (data out of
+// range), -224 (illegal parameter value).
 // Fault injection: set_responding(false) swallows commands without acting or answering
 // (a hung instrument); drop_clients() closes the connection (a rebooted one).
 #pragma once
@@ -18,7 +20,10 @@
 #include <string>
 #include <thread>
 
+#include <functional>
+
 #include "power_supply.hpp"
+#include "supply_watchdog.hpp"
 
 namespace pixelrig::cage {
 
@@ -37,6 +42,14 @@ class SimulatedScpiSupply {
   const std::string& error() const noexcept { return error_; }
   void set_responding(bool responding) { responding_ = responding; }
   void drop_clients() { drop_ = true; }
+  // The watchdog as the lab set it up (off by default); false for settings it refuses.
+  bool set_watchdog(const SupplyWatchdogSettings& settings);
+  bool watchdog_tripped() const;
+  std::uint32_t watchdog_trips() const;
+  // Called (on the serving thread) with one line for each thing the watchdog did.
+  void set_log(std::function<void(const std::string&)> log) { log_ = std::move(log); }
+  // Runs the watchdog at the instrument's clock; the serving thread calls it every poll.
+  void check_watchdog();
 
   // The parser: one received line -> the reply line ("" when nothing is to be answered).
   std::string handle(const std::string& line);
@@ -55,8 +68,11 @@ class SimulatedScpiSupply {
   std::atomic<bool> drop_{false};
   std::string error_;
   std::deque<std::string> errors_;
-  double current_a_ = 0.0;  //!< [A] magnitude set-point
+  double current_a_ = 0.0;  //!< [A] magnitude set-point, as commanded
   int polarity_ = 1;
+  SupplyWatchdog watchdog_;  // guarded by mutex_, as the model
+  bool output_opened_by_watchdog_ = false;
+  std::function<void(const std::string&)> log_;
 };
 
 }  // namespace pixelrig::cage

@@ -158,3 +158,75 @@ TEST(ScpiDriver, LoopOverScpiFaultsOnHungSupply) {
   EXPECT_FALSE(model.supply(0).output_on());  // reconnected: zero sent, fault still latched
   EXPECT_TRUE(loop.status().faults & kFaultSupplyNotAnswering);
 }
+
+// The I/O watchdog over SCPI: set up by commands, tripped by silence on the instrument's own
+// clock, ramping the set-point to zero and opening the output; a controller that comes back
+// finds it tripped and must turn the output on again.
+TEST(ScpiParser, WatchdogCommandsAndQueries) {
+  PowerSupplyModel model(PowerSupplyLimits{}, SquareCoilPair{});
+  std::mutex mu;
+  SimulatedScpiSupply inst(model, mu);
+  EXPECT_EQ(inst.handle("OUTP:PROT:WDOG?;OUTP:PROT:WDOG:TRIP?"), "0;0");
+  EXPECT_EQ(inst.handle("OUTPut:PROTection:WDOG:DELay 0.25;:OUTP:PROT:WDOG:STAT ON"), "");
+  EXPECT_EQ(inst.handle("OUTP:PROT:WDOG?;OUTP:PROT:WDOG:DEL?"), "1;0.250000");
+  EXPECT_EQ(inst.handle("OUTP:PROT:WDOG:DEL -1"), "");  // refused, kept
+  EXPECT_EQ(inst.handle("SYST:ERR?").rfind("-222", 0), 0u);
+  EXPECT_EQ(inst.handle("OUTP:PROT:WDOG:DEL 0.1x"), "");
+  EXPECT_EQ(inst.handle("SYST:ERR?").rfind("-224", 0), 0u);
+  EXPECT_EQ(inst.handle("OUTP:PROT:WDOG:DEL?"), "0.250000");
+}
+
+TEST(ScpiDriver, ASilentControllerTripsTheWatchdogToASafeSupply) {
+  PowerSupplyModel model(PowerSupplyLimits{}, SquareCoilPair{});
+  std::mutex mu;
+  SimulatedScpiSupply inst(model, mu);
+  ASSERT_TRUE(inst.set_watchdog({true, 0.2, 10.0}));  // 0.2 s of silence; 10 A/s: 0.1 s to zero
+  std::vector<std::string> said;
+  std::mutex said_mu;
+  inst.set_log([&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(said_mu);
+    said.push_back(line);
+  });
+  ASSERT_TRUE(inst.start()) << inst.error();
+  ScpiEndpoint ep;
+  ep.port = inst.port();
+  {
+    ScpiSupply supply(ep);
+    ASSERT_TRUE(supply.apply(1.0, 24.0, true)) << supply.client().last_error();
+    std::lock_guard<std::mutex> lock(mu);
+    EXPECT_DOUBLE_EQ(model.current_setpoint_a(), 1.0);
+  }  // the controller is gone
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  bool open = false;
+  while (!open && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::lock_guard<std::mutex> lock(mu);
+    open = !model.output_on();
+  }
+  ASSERT_TRUE(open) << "the supply was still driving its coil 10 s after its controller went silent";
+  EXPECT_TRUE(inst.watchdog_tripped());
+  EXPECT_EQ(inst.watchdog_trips(), 1u);
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    EXPECT_DOUBLE_EQ(model.current_setpoint_a(), 0.0);
+  }
+  {
+    std::lock_guard<std::mutex> lock(said_mu);
+    std::string all;  // the trip, then 0.1 s of ramp later the open output (one line if late)
+    for (const std::string& line : said) all += line + "\n";
+    const auto tripped = all.find("watchdog tripped"), opened = all.find("output open");
+    ASSERT_NE(tripped, std::string::npos) << all;
+    ASSERT_NE(opened, std::string::npos) << all;
+    EXPECT_LT(tripped, opened) << all;
+  }
+  // A controller back: its set-point waits for output-on, which clears the trip.
+  ScpiSupply again(ep);
+  std::string reply;
+  ASSERT_TRUE(again.client().query("OUTP:PROT:WDOG:TRIP?", reply));
+  EXPECT_EQ(reply, "1");
+  ASSERT_TRUE(again.apply(0.5, 24.0, true)) << again.client().last_error();
+  ASSERT_TRUE(again.client().query("OUTP:PROT:WDOG:TRIP?;OUTP?", reply));
+  EXPECT_EQ(reply, "0;1");
+  std::lock_guard<std::mutex> lock(mu);
+  EXPECT_DOUBLE_EQ(model.current_setpoint_a(), 0.5);
+}
