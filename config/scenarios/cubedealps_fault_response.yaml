@@ -65,6 +65,7 @@ criteria:
     min: 2
     after_s: 30.0
     until_s: 37.0
+    needs_input: error_frames         # not judged on fsw under qemu-user, which cannot get them
   - name: stale_ticks_rejected
     check: event_reported             # 20 steps of a tick from the step before, each rejected
     event: TickRejected               # (TickRejected's argument: rejected since the last report)

@@ -42,6 +42,9 @@ def test_the_bundle_flies_the_short_scenario_and_meets_every_criterion(dist_bund
     assert bundle.sha256(unpacked.read_bytes()) == next(f["sha256"] for f in manifest["files"]
                                                         if f["path"] == "bin/fsw")
     assert doc["criteria"], "a scenario without criteria judges nothing"
+    # Under qemu-user fsw cannot receive error frames: that criterion is left out, saying so.
+    left_out = doc.get("criteria_left_out") or []
+    assert any("bus_errors_reported" in w and "qemu-aarch64-static" in w for w in left_out), left_out
     failed = [f"{v['name']}: {v['measured']} (expected {v['expected']}) {v['detail']}"
               for v in doc["criteria"] if not v["passed"]]
     assert not failed, failed

@@ -317,6 +317,8 @@ def print_verdict(doc):
     if doc.get("steps_per_s"):
         print(f"campaign: {doc['steps']} steps in {doc['wall_s']:.1f} s: {doc['steps_per_s']:.0f} steps/s, "
               f"{doc['speed_vs_real_time']:.1f}x real time ({doc['bus_route']} bus, kernel {doc['bus_kernel']})")
+    for why in doc.get("criteria_left_out") or []:
+        print(f"  ----  left out: {why}")
     for v in doc["criteria"]:
         m = v["measured"]
         ms = "-" if m is None else f"{m:.4g}"

@@ -51,6 +51,16 @@ class FlightBuild:
                                    "--key-file", str(key_file), "--interface", interface, "--clock", clock]
 
     @property
+    def cannot_receive(self):
+        """{input: why} of what this build, where it runs, never gets from the bus
+        (scenario.INPUTS): the criteria that need it are left out of its runs, saying why."""
+        if self.kind == "bundle":
+            return {"error_frames": f"fsw runs under {QEMU_AARCH64}, which refuses the CAN error filter "
+                                    "(CAN_RAW_ERR_FILTER), so it never receives the controllers' error frames; "
+                                    "the host build and a board do"}
+        return {}
+
+    @property
     def needs_stdin(self):
         """ssh: the remote fsw lives as long as its channel's stdin is open (remote.py)."""
         return self.kind == "ssh"

@@ -55,8 +55,14 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
              "cage_in_loop": sc.cage, "interface": interface, "bus_kernel": os.uname().release,
              "bus_route": os.environ.get("PIXELRIG_BUS_ROUTE_USED", "native"), "run_folder": str(run.path),
              "fsw_build": flight.describe()}
+    for c in [c for c in sc.criteria if c.get("needs_input") in flight.cannot_receive]:
+        sc.criteria.remove(c)
+        sc.criteria_left_out.append(f"criteria '{c['name']}': needs {c['needs_input']}: "
+                                    f"{flight.cannot_receive[c['needs_input']]}")
     if sc.faults_left_out:
         facts["faults_left_out"] = sc.faults_left_out
+    if sc.criteria_left_out:
+        facts["criteria_left_out"] = sc.criteria_left_out
     # While a killed fsw is down and starting again the plant holds its step: its timeout
     # must cover that (the rig's default is for an fsw that is there).
     down = [f.down_s for f in sc.rig_faults if f.restart == "fsw"]

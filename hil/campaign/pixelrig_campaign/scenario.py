@@ -202,7 +202,10 @@ CRITERION_KEYS = {
     "drag_compensated": (("min", "max"), ("from_s", "to_s")),
     "dups_energy_vs_equations": (("rel_tolerance",), ("from_s", "to_s")),
 }
-COMMON_CRITERION_KEYS = ("name", "check", "unit", "needs_run", "description")
+COMMON_CRITERION_KEYS = ("name", "check", "unit", "needs_run", "needs_input", "description")
+# What a criterion may need fsw to receive beyond its frames (needs_input): a flight build
+# that cannot receive it has the criterion left out, saying why (flight_build.py).
+INPUTS = {"error_frames": "the CAN controllers' error frames (protocol errors, bus-off)"}
 TEXT_KEYS = ("column", "of", "mode", "after_telecommand", "command", "result", "signal", "counter", "unit",
              "description", "event", "count")
 TIME_KEYS = ("by_s", "window_s", "from_s", "to_s", "after_s", "until_s", "within_s", "max_silence_s", "grace_s",
@@ -227,6 +230,10 @@ def _check_criterion(where, c, telecommands):
             raise ScenarioError(f"{here}: {key}: check {c['check']} has no such parameter "
                                 f"(it reads {', '.join(required + optional)})")
         if key in ("name", "check", "needs_run"):
+            continue
+        if key == "needs_input":
+            if v not in INPUTS:
+                raise ScenarioError(f"{here}: needs_input: {v!r} is not one of {', '.join(INPUTS)}")
             continue
         if key in TEXT_KEYS:
             if not isinstance(v, str) or not v:

@@ -224,6 +224,20 @@ def test_a_rig_fault_the_rig_cannot_inject_is_refused(tmp_path, fault, match):
     refused(tmp_path, lambda d: d["campaign"].__setitem__("rig_faults", [fault]), match)
 
 
+def test_a_criterion_needs_an_input_the_runner_knows(tmp_path):
+    refused(tmp_path, lambda d: d["criteria"][0].__setitem__("needs_input", "telepathy"),
+            r"needs_input: 'telepathy' is not one of error_frames")
+
+
+def test_only_fsw_under_qemu_user_cannot_receive_error_frames(tmp_path):
+    from pixelrig_campaign.flight_build import FlightBuild
+    assert "CAN_RAW_ERR_FILTER" in FlightBuild("bundle", "bundle:x").cannot_receive["error_frames"]
+    for kind in ("host", "mutant", "ssh"):
+        assert FlightBuild(kind, kind).cannot_receive == {}
+    sc = scenario.load("cubedealps_fault_response", short=True)
+    assert [c["name"] for c in sc.criteria if c.get("needs_input") == "error_frames"] == ["bus_errors_reported"]
+
+
 def test_a_cut_run_leaves_out_the_rig_faults_after_its_end(tmp_path):
     path = write(tmp_path, lambda d: d["campaign"].__setitem__("rig_faults", [
         {"at_s": 50.0, "restart": "fsw", "down_s": 1.0}, {"at_s": 200.0, "restart": "fsw", "down_s": 0.5}]))
