@@ -39,3 +39,6 @@ def test_a_campaign_flies_the_build_flashed_on_a_board_over_ssh(sshd, root_dir, 
     failed = [f"{v['name']}: {v['measured']} (expected {v['expected']}) {v['detail']}"
               for v in doc["criteria"] if not v["passed"]]
     assert doc["criteria"] and not failed, failed
+    # The board's qemu-user cannot receive error frames: that criterion is left out, saying so.
+    left_out = doc.get("criteria_left_out") or []
+    assert any("bus_errors_reported" in w and "qemu-aarch64-static on the board" in w for w in left_out), left_out

@@ -37,6 +37,7 @@ class FlightBuild:
     target: object = None          # ssh: the pixelrig_flash Target
     remote_mission: str = None     # ssh: the run's mission file, copied to the board
     board_interface: str = None    # ssh: the board's CAN interface (its pixelrig-fsw.env)
+    board_exec_wrapper: str = None  # ssh: what the board runs fsw through (FSW_EXEC_WRAPPER), if anything
 
     def command(self, mission, mission_path, params_file, key_file, interface, clock):
         """fsw's command line for one run. On a board, fsw reads the board's own mission key,
@@ -54,10 +55,15 @@ class FlightBuild:
     def cannot_receive(self):
         """{input: why} of what this build, where it runs, never gets from the bus
         (scenario.INPUTS): the criteria that need it are left out of its runs, saying why."""
-        if self.kind == "bundle":
-            return {"error_frames": f"fsw runs under {QEMU_AARCH64}, which refuses the CAN error filter "
+        # qemu-user refuses the CAN error filter (CAN_RAW_ERR_FILTER): an fsw under it never
+        # receives the controllers' error frames. The host build and a board's own CPU do.
+        emulator = QEMU_AARCH64 if self.kind == "bundle" else None
+        if self.kind == "ssh" and self.board_exec_wrapper and "qemu" in self.board_exec_wrapper:
+            emulator = f"{self.board_exec_wrapper} on the board"
+        if emulator:
+            return {"error_frames": f"fsw runs under {emulator}, which refuses the CAN error filter "
                                     "(CAN_RAW_ERR_FILTER), so it never receives the controllers' error frames; "
-                                    "the host build and a board do"}
+                                    "the host build and a board's own CPU do"}
         return {}
 
     @property
@@ -180,4 +186,4 @@ def _prepare_board(spec, mission, mission_path, known_hosts, identity):
     active = st["slots"][st["current"]]
     return FlightBuild("ssh", spec, manifest={k: active.get(k) for k in ("version", "build_id", "commit", "arch")},
                        target=target, remote_mission=f"{target.root.rstrip('/')}/{rel}",
-                       board_interface=st.get("interface") or "can0")
+                       board_interface=st.get("interface") or "can0", board_exec_wrapper=st.get("exec_wrapper"))

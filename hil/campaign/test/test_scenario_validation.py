@@ -234,6 +234,8 @@ def test_only_fsw_under_qemu_user_cannot_receive_error_frames(tmp_path):
     assert "CAN_RAW_ERR_FILTER" in FlightBuild("bundle", "bundle:x").cannot_receive["error_frames"]
     for kind in ("host", "mutant", "ssh"):
         assert FlightBuild(kind, kind).cannot_receive == {}
+    emulated = FlightBuild("ssh", "ssh://board", board_exec_wrapper="/usr/bin/qemu-aarch64-static")
+    assert "qemu-aarch64-static on the board" in emulated.cannot_receive["error_frames"]
     sc = scenario.load("cubedealps_fault_response", short=True)
     assert [c["name"] for c in sc.criteria if c.get("needs_input") == "error_frames"] == ["bus_errors_reported"]
 
