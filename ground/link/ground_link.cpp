@@ -284,6 +284,24 @@ int main(int argc, char** argv) {
     ++flushed;
   }
   pending_down.clear();
+  // A link started again late in a run can be stopped before the recorder's reader has
+  // matched its writer (discovery takes seconds on a loaded machine): what it wrote is in
+  // the writer's history, and only a matched reader is sent it, while acknowledgements
+  // are waited for from matched readers only. So first wait, bounded, for a reader. CI
+  // lost the 88 s of flight after cubedealps_rig_faults' link restart this way.
+  if (down > 0) {
+    fdds::PublicationMatchedStatus matched{};
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (downlink->get_publication_matched_status(matched) == ReturnCode_t::RETCODE_OK &&
+           matched.current_count == 0 && std::chrono::steady_clock::now() < until) {
+      struct timespec pause{0, 50000000};
+      nanosleep(&pause, nullptr);
+    }
+    if (matched.current_count == 0) {
+      std::fprintf(stderr, "ground_link: no reader of the downlink within 10 s: %llu frames written, none delivered\n",
+                   static_cast<unsigned long long>(down));
+    }
+  }
   if (downlink->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) != ReturnCode_t::RETCODE_OK) {
     std::fprintf(stderr, "ground_link: the downlink's readers did not acknowledge every frame within 10 s\n");
   }
