@@ -401,3 +401,32 @@ def test_replay_into_fsw_is_announced_and_ended_with_signed_markers(build_dir, v
     assert order == ["tc"] + ["frame"] * 20 + ["tc"], order
     # SetParameter (2) replay_input (65535) = 1 before, = 0 after; both accepted (signed, fresh).
     assert [(r[1], r[2], r[3], r[4]) for r in fsw.results] == [(2, 65535, 1.0, 0), (2, 65535, 0.0, 0)]
+
+
+def test_a_link_stopped_before_any_reader_matched_waits_for_one(build_dir, vcan0, tmp_path):
+    """A link started again late in a run (the rig-fault campaign's ground_link restart) can
+    be stopped before the recorder's reader has matched its writer. Its frames are in the
+    writer's history, and it must wait for a reader and deliver them before it exits, not
+    leave at once because no matched reader has anything to acknowledge (CI lost 88 s of
+    flight that way)."""
+    import os
+    import signal
+    store = str(tmp_path / "store")
+    link = ChildProgram("ground_link", ["--can", vcan0])
+    link.expect("ready", 30)
+    hk = codec.encode("HkMode", TELEMETRY[0][1])
+    frames = 50
+    try:
+        with can.Bus(interface="socketcan", channel=vcan0) as fsw:
+            for _ in range(frames):
+                fsw.send(can.Message(arbitration_id=0x300, data=hk, is_extended_id=False))
+        time.sleep(1.0)                      # the link has written them; no reader exists yet
+        os.kill(link.proc.pid, signal.SIGINT)  # stopped first, then the recorder comes
+        with Recorder(store, dds=True, commit_ms=20) as rec:
+            assert link.wait(30) == 0
+            link.expect("stopped", 5)
+            assert rec.stop() == 0
+    finally:
+        link.stop()
+    hk_rows = sum(1 for f in StoreReader(store) if f.source == "dds:downlink" and f.can_id == 0x300)
+    assert hk_rows == frames, f"{frames - hk_rows} of {frames} frames lost: the link left before a reader matched"
