@@ -3,6 +3,8 @@ no CAN). A scripted peer (python-can + cantools) plays fsw: it sends telemetry a
 telecommands. Timing bounds are generous: the VM's clock and scheduling are noisy."""
 import hashlib
 import hmac
+import os
+import signal
 import sqlite3
 import statistics
 import subprocess
@@ -88,15 +90,24 @@ def test_recording_of_known_traffic_over_the_ground_link_decodes_to_the_sent_val
         assert levels == {"HkMode": 1, "HkPropulsion": 2, "HkCounters": 1, "Event": 1}, source
 
 
+def _started_link(channel):
+    """ground_link on the channel, once it says it is ready."""
+    link = ChildProgram("ground_link", ["--can", channel])
+    link.expect("ready", 30)
+    return link
+
+
+def _link_hk_rows(store):
+    """HkMode frames the store holds from the ground link (dds:downlink)."""
+    return sum(1 for f in StoreReader(store) if f.source == "dds:downlink" and f.can_id == 0x300)
+
+
 def test_a_link_behind_the_bus_delivers_its_backlog_when_stopped(build_dir, vcan0, tmp_path):
     """At the end of a run under load the link is seconds of flight behind the bus: the frames
     are in its socket. Stopped (SIGINT) then, it must still deliver every one before it exits,
     while the recorder is running: they are the run's last telemetry (CI lost 5-7 s of it)."""
-    import os
-    import signal
     store = str(tmp_path / "store")
-    link = ChildProgram("ground_link", ["--can", vcan0])
-    link.expect("ready", 30)
+    link = _started_link(vcan0)
     hk = codec.encode("HkMode", TELEMETRY[0][1])
     backlog = 2000
     try:
@@ -120,7 +131,7 @@ def test_a_link_behind_the_bus_delivers_its_backlog_when_stopped(build_dir, vcan
             assert rec.stop() == 0
     finally:
         link.stop()
-    hk_rows = sum(1 for f in StoreReader(store) if f.source == "dds:downlink" and f.can_id == 0x300)
+    hk_rows = _link_hk_rows(store)
     assert hk_rows == backlog, f"{backlog - hk_rows} of {backlog} frames lost at the stop ({stopped})"
     # The stop's drain delivered them, not the loop: SIGCONT may let the loop take the one
     # frame its receive() was waiting for before it sees the stop.
@@ -409,11 +420,8 @@ def test_a_link_stopped_before_any_reader_matched_waits_for_one(build_dir, vcan0
     writer's history, and it must wait for a reader and deliver them before it exits, not
     leave at once because no matched reader has anything to acknowledge (CI lost 88 s of
     flight that way)."""
-    import os
-    import signal
     store = str(tmp_path / "store")
-    link = ChildProgram("ground_link", ["--can", vcan0])
-    link.expect("ready", 30)
+    link = _started_link(vcan0)
     hk = codec.encode("HkMode", TELEMETRY[0][1])
     frames = 50
     try:
@@ -428,5 +436,5 @@ def test_a_link_stopped_before_any_reader_matched_waits_for_one(build_dir, vcan0
             assert rec.stop() == 0
     finally:
         link.stop()
-    hk_rows = sum(1 for f in StoreReader(store) if f.source == "dds:downlink" and f.can_id == 0x300)
+    hk_rows = _link_hk_rows(store)
     assert hk_rows == frames, f"{frames - hk_rows} of {frames} frames lost: the link left before a reader matched"
