@@ -31,6 +31,7 @@
 #include <cstring>
 #include <ctime>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -41,6 +42,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "link_topics.hpp"
+#include "stop_signals.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 using pixelrig::ground::LinkTopic;
@@ -316,6 +318,9 @@ int main(int argc, char** argv) {
 
   std::string error;
   pixelrig::ground::DdsLink link;
+  // Fast DDS's threads block the stop signals: see stop_signals.hpp.
+  std::optional<pixelrig::ground::StopSignalsBlocked> in_dds_threads;
+  in_dds_threads.emplace();
   if (!link.open(options, error)) {
     std::fprintf(stderr, "ground_dds_pipe: %s\n", error.c_str());
     return 2;
@@ -336,6 +341,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  in_dds_threads.reset();
   // The peer first: without a ground link no match can come, and this says why.
   if (!wait_peer.empty()) {
     std::unique_lock<std::mutex> lock(matches.mutex);

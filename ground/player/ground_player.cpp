@@ -48,6 +48,7 @@
 #include "link_topics.hpp"
 #include "schedule.hpp"
 #include "socketcan.hpp"
+#include "stop_signals.hpp"
 #include "store.hpp"
 
 namespace sc = pixelrig::socketcan;
@@ -347,6 +348,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<pixelrig::ground::DdsLink> link;
   eprosima::fastdds::dds::DataWriter* writer = nullptr;
   if (use_dds) {
+    const pixelrig::ground::StopSignalsBlocked in_dds_threads;  // see stop_signals.hpp
     link = std::make_unique<pixelrig::ground::DdsLink>();
     if (!link->open(dds_options, error) || (writer = link->writer(dds_topic, error)) == nullptr) {
       std::fprintf(stderr, "ground_player: %s\n", error.c_str());
@@ -376,8 +378,11 @@ int main(int argc, char** argv) {
   }
 
   Commands commands;
-  std::thread reader([&] { read_commands(commands); });
-  reader.detach();
+  {
+    const pixelrig::ground::StopSignalsBlocked in_the_reader;
+    std::thread reader([&] { read_commands(commands); });
+    reader.detach();
+  }
 
   if (!cursor.start(start_at, range_to, sources, error)) {
     std::fprintf(stderr, "ground_player: %s\n", error.c_str());

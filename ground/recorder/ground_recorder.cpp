@@ -34,6 +34,7 @@
 #include <cstring>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -43,6 +44,7 @@
 #include "ingest_queue.hpp"
 #include "link_topics.hpp"
 #include "socketcan.hpp"
+#include "stop_signals.hpp"
 #include "store.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -268,6 +270,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<pixelrig::ground::DdsLink> link;
   std::unique_ptr<DdsSource> downlink, uplink;
   std::vector<std::pair<fdds::DataReader*, DdsSource*>> dds_readers;
+  // Fast DDS's threads and our receivers block the stop signals: see stop_signals.hpp.
+  std::optional<pixelrig::ground::StopSignalsBlocked> in_other_threads;
+  in_other_threads.emplace();
   if (use_dds) {
     link = std::make_unique<pixelrig::ground::DdsLink>();
     if (!link->open(dds_options, error)) {
@@ -290,15 +295,8 @@ int main(int argc, char** argv) {
     }
     dds_readers = {{down_reader, downlink.get()}, {up_reader, uplink.get()}};
   }
-  {
-    sigset_t block;
-    sigemptyset(&block);
-    sigaddset(&block, SIGINT);
-    sigaddset(&block, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &block, nullptr);
-    for (auto& can : cans) can->thread = std::thread(receive_can, std::ref(*can), std::ref(queue), rt_priority);
-    pthread_sigmask(SIG_UNBLOCK, &block, nullptr);
-  }
+  for (auto& can : cans) can->thread = std::thread(receive_can, std::ref(*can), std::ref(queue), rt_priority);
+  in_other_threads.reset();
   std::printf("ready part=%s\n", writer_store.part_path().c_str());
   std::fflush(stdout);
 

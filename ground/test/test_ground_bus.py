@@ -22,6 +22,8 @@ from pixelrig_ground.store import StoredFrame, StoreReader, StoreWriter, store_p
 from pixelrig_ground.telecommand import MissionKey
 from pixelrig_msgs import codec
 
+from ground_testing import threads_taking_stop_signals
+
 pytestmark = pytest.mark.vcan
 
 TELEMETRY = [
@@ -119,6 +121,9 @@ def test_a_link_behind_the_bus_delivers_its_backlog_when_stopped(build_dir, vcan
                     "HkCycle", {"cycle_median_us": 1, "cycle_max_us": 2, "overruns": 0, "cycles": 1}),
                     is_extended_id=False))
                 time.sleep(0.2)
+            # The SIGINT below must reach the link's main thread, waiting in receive();
+            # taken by a Fast DDS thread it lets the loop relay frames before the stop.
+            assert threads_taking_stop_signals(link.proc.pid) == [link.proc.pid]
             # The link falls behind: stopped, it reads nothing while fsw sends.
             os.kill(link.proc.pid, signal.SIGSTOP)
             for _ in range(backlog):

@@ -15,6 +15,8 @@ from pixelrig_ground.recorder import Recorder
 from pixelrig_ground.store import REPLAYED, StoredFrame, StoreReader, StoreWriter
 from pixelrig_msgs import codec
 
+from ground_testing import threads_taking_stop_signals
+
 KNOWN = [
     ("HkMode", {"mode": 4, "mission": 1, "armed": 1, "fire_enabled": 0, "replay_input": 0, "sensor_health": 0x7F,
                 "faults": 0, "uptime_s": 86400}),
@@ -213,3 +215,31 @@ def test_a_recorder_killed_and_started_again_stores_every_frame_once(build_dir, 
     got = [f.data[0] + 256 * f.data[1] for f in reader]
     assert sorted(got) == list(range(300)), f"{len(got)} frames, {len(set(got))} distinct"
     assert reader.gaps() == []
+
+
+def test_only_the_main_thread_of_a_dds_program_takes_a_stop_signal(build_dir, tmp_path):
+    """SIGINT/SIGTERM sent to a ground program must reach its main thread, so that they
+    interrupt its wait and it stops at once. Fast DDS starts threads of its own; one that
+    took the signal left ground_link relaying 4 more frames in CI before it saw the stop."""
+    synthetic_store(tmp_path / "s", [10] * 20)
+    recorder = Recorder(str(tmp_path / "store"), dds=True).start()
+    pipe = subprocess.Popen([str(build_dir / "ground" / "ground_dds_pipe"), "--subscribe", "downlink",
+                             "--duration-s", "30"], stdout=subprocess.PIPE, text=True)
+    player = Player(str(tmp_path / "s"), dds=True, paused=True, dds_wait_readers=1)
+    try:
+        for line in pipe.stdout:  # "peer ..." lines may come first
+            if line.startswith("ready"):
+                break
+        player.start()
+        time.sleep(1.0)  # discovery has matched them: its threads are running
+        for name, pid in (("ground_recorder", recorder.child.proc.pid), ("ground_dds_pipe", pipe.pid),
+                          ("ground_player", player.child.proc.pid)):
+            threads = len(os.listdir(f"/proc/{pid}/task"))
+            assert threads > 2, f"{name}: {threads} threads; Fast DDS starts more"
+            assert threads_taking_stop_signals(pid) == [pid], f"{name}: threads taking SIGINT/SIGTERM"
+    finally:
+        if player.child:
+            player.child.stop()
+        pipe.terminate()
+        pipe.wait()
+        recorder.stop()
