@@ -8,6 +8,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "pixelrig_groundPubSubTypes.h"
+#include "stop_signals.hpp"
 
 namespace pixelrig::ground {
 
@@ -48,6 +49,7 @@ DdsLink::~DdsLink() {
 }
 
 bool DdsLink::open(const ParticipantOptions& options, std::string& error) {
+  const StopSignalsBlocked in_dds_threads;  // the threads Fast DDS starts: stop_signals.hpp
   participant_ = create_loopback_participant(options, error);
   if (participant_ == nullptr) return false;
   domain_ = static_cast<int>(participant_->get_domain_id());
@@ -77,6 +79,7 @@ fdds::Topic* DdsLink::topic(LinkTopic t, std::string& error) {
 fdds::DataWriter* DdsLink::writer(LinkTopic t, std::string& error) {
   fdds::DataWriter*& slot = writers_[index(t)];
   if (slot != nullptr) return slot;
+  const StopSignalsBlocked in_dds_threads;
   fdds::Topic* tp = topic(t, error);
   if (tp == nullptr) return nullptr;
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
@@ -103,6 +106,7 @@ fdds::DataReader* DdsLink::reader(LinkTopic t, fdds::DataReaderListener* listene
     error = "DDS: too many readers";
     return nullptr;
   }
+  const StopSignalsBlocked in_dds_threads;
   fdds::Topic* tp = topic(t, error);
   if (tp == nullptr) return nullptr;
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;

@@ -60,7 +60,9 @@ class DdsLink {
   DdsLink& operator=(const DdsLink&) = delete;
 
   // Creates the loopback participant (see loopback_participant.hpp), a publisher and a
-  // subscriber. False with error set on failure.
+  // subscriber. False with error set on failure. Here and in writer() and reader(), the
+  // threads Fast DDS starts block SIGINT and SIGTERM (stop_signals.hpp): a program's stop
+  // signal reaches its main thread.
   bool open(const ParticipantOptions& options, std::string& error);
 
   // Created on first use; nullptr (and error) on failure. One writer per topic.

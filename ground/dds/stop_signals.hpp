@@ -4,8 +4,8 @@
 // process to any thread that does not block it, and Fast DDS starts several (events,
 // receivers, discovery). Handled there, the signal leaves the main thread in its wait
 // and working on: CI saw ground_link relay 4 more frames through its loop after SIGINT
-// before it saw the flag. So: create the DDS entities (and any thread of our own) inside
-// one's scope, and the stop signals interrupt the main thread only.
+// before it saw the flag. DdsLink creates its entities inside one; a program starts any
+// thread of its own inside one too, and the stop signals interrupt the main thread only.
 #pragma once
 
 #include <pthread.h>

@@ -31,7 +31,6 @@
 #include <cstring>
 #include <ctime>
 #include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,7 +41,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "link_topics.hpp"
-#include "stop_signals.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 using pixelrig::ground::LinkTopic;
@@ -318,9 +316,6 @@ int main(int argc, char** argv) {
 
   std::string error;
   pixelrig::ground::DdsLink link;
-  // Fast DDS's threads block the stop signals: see stop_signals.hpp.
-  std::optional<pixelrig::ground::StopSignalsBlocked> in_dds_threads;
-  in_dds_threads.emplace();
   if (!link.open(options, error)) {
     std::fprintf(stderr, "ground_dds_pipe: %s\n", error.c_str());
     return 2;
@@ -341,7 +336,6 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  in_dds_threads.reset();
   // The peer first: without a ground link no match can come, and this says why.
   if (!wait_peer.empty()) {
     std::unique_lock<std::mutex> lock(matches.mutex);

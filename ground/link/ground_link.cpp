@@ -30,7 +30,6 @@
 #include "link_model.hpp"
 #include "link_topics.hpp"
 #include "socketcan.hpp"
-#include "stop_signals.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace sc = pixelrig::socketcan;
@@ -214,18 +213,14 @@ int main(int argc, char** argv) {
   Link link(model, tx);
   std::string error;
   pixelrig::ground::DdsLink dds_link;
-  fdds::DataWriter* downlink = nullptr;
-  {
-    const pixelrig::ground::StopSignalsBlocked in_dds_threads;  // a stop interrupts our receive()
-    if (!dds_link.open(dds_options, error)) {
-      std::fprintf(stderr, "ground_link: %s\n", error.c_str());
-      return 2;
-    }
-    downlink = dds_link.writer(pixelrig::ground::LinkTopic::downlink, error);
-    if (downlink == nullptr || dds_link.reader(pixelrig::ground::LinkTopic::uplink, &link, error) == nullptr) {
-      std::fprintf(stderr, "ground_link: %s\n", error.c_str());
-      return 2;
-    }
+  if (!dds_link.open(dds_options, error)) {
+    std::fprintf(stderr, "ground_link: %s\n", error.c_str());
+    return 2;
+  }
+  fdds::DataWriter* downlink = dds_link.writer(pixelrig::ground::LinkTopic::downlink, error);
+  if (downlink == nullptr || dds_link.reader(pixelrig::ground::LinkTopic::uplink, &link, error) == nullptr) {
+    std::fprintf(stderr, "ground_link: %s\n", error.c_str());
+    return 2;
   }
   std::printf("ready can=%s domain=%d\n", interface.c_str(), dds_link.domain());
   std::fflush(stdout);

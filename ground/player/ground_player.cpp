@@ -348,7 +348,6 @@ int main(int argc, char** argv) {
   std::unique_ptr<pixelrig::ground::DdsLink> link;
   eprosima::fastdds::dds::DataWriter* writer = nullptr;
   if (use_dds) {
-    const pixelrig::ground::StopSignalsBlocked in_dds_threads;  // see stop_signals.hpp
     link = std::make_unique<pixelrig::ground::DdsLink>();
     if (!link->open(dds_options, error) || (writer = link->writer(dds_topic, error)) == nullptr) {
       std::fprintf(stderr, "ground_player: %s\n", error.c_str());
@@ -379,7 +378,7 @@ int main(int argc, char** argv) {
 
   Commands commands;
   {
-    const pixelrig::ground::StopSignalsBlocked in_the_reader;
+    const pixelrig::ground::StopSignalsBlocked in_the_reader;  // stop_signals.hpp
     std::thread reader([&] { read_commands(commands); });
     reader.detach();
   }

@@ -34,7 +34,6 @@
 #include <cstring>
 #include <ctime>
 #include <memory>
-#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -270,9 +269,6 @@ int main(int argc, char** argv) {
   std::unique_ptr<pixelrig::ground::DdsLink> link;
   std::unique_ptr<DdsSource> downlink, uplink;
   std::vector<std::pair<fdds::DataReader*, DdsSource*>> dds_readers;
-  // Fast DDS's threads and our receivers block the stop signals: see stop_signals.hpp.
-  std::optional<pixelrig::ground::StopSignalsBlocked> in_other_threads;
-  in_other_threads.emplace();
   if (use_dds) {
     link = std::make_unique<pixelrig::ground::DdsLink>();
     if (!link->open(dds_options, error)) {
@@ -295,8 +291,10 @@ int main(int argc, char** argv) {
     }
     dds_readers = {{down_reader, downlink.get()}, {up_reader, uplink.get()}};
   }
-  for (auto& can : cans) can->thread = std::thread(receive_can, std::ref(*can), std::ref(queue), rt_priority);
-  in_other_threads.reset();
+  {
+    const pixelrig::ground::StopSignalsBlocked in_the_receivers;  // stop_signals.hpp (DdsLink does its own)
+    for (auto& can : cans) can->thread = std::thread(receive_can, std::ref(*can), std::ref(queue), rt_priority);
+  }
   std::printf("ready part=%s\n", writer_store.part_path().c_str());
   std::fflush(stdout);
 
