@@ -1,7 +1,9 @@
 #include "link_topics.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
+#include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -119,6 +121,17 @@ fdds::DataReader* DdsLink::reader(LinkTopic t, fdds::DataReaderListener* listene
   *free_slot = subscriber_->create_datareader(tp, qos, listener);
   if (*free_slot == nullptr) error = std::string("DDS: cannot create reader on ") + topic_name(t);
   return *free_slot;
+}
+
+int wait_for_readers(fdds::DataWriter* writer, int readers, double timeout_s, const std::atomic<bool>* stop) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  fdds::PublicationMatchedStatus status{};
+  while (writer->get_publication_matched_status(status) == ReturnCode_t::RETCODE_OK &&
+         status.current_count < readers && std::chrono::steady_clock::now() < until &&
+         !(stop != nullptr && stop->load())) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return status.current_count;
 }
 
 void fill_link_frame(LinkFrame& out, std::uint32_t frame_id, std::uint8_t length, const std::uint8_t* data,

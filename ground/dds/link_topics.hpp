@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -51,6 +52,12 @@ constexpr const char* topic_name(LinkTopic t) noexcept {
 bool parse_topic(const std::string& text, LinkTopic& topic) noexcept;
 
 constexpr std::int32_t kMaxQueuedSamples = 200000;  // per writer/reader history
+
+// Polls writer's matched readers until there are at least `readers`, timeout_s has passed
+// or *stop is set (when given); returns how many were matched then. A writer's frames reach
+// only readers already matched (volatile), and acknowledgements are awaited from those only.
+int wait_for_readers(eprosima::fastdds::dds::DataWriter* writer, int readers, double timeout_s,
+                     const std::atomic<bool>* stop = nullptr);
 
 class DdsLink {
  public:

@@ -290,14 +290,7 @@ int main(int argc, char** argv) {
   // are waited for from matched readers only. So first wait, bounded, for a reader. CI
   // lost the 88 s of flight after cubedealps_rig_faults' link restart this way.
   if (down > 0) {
-    fdds::PublicationMatchedStatus matched{};
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (downlink->get_publication_matched_status(matched) == ReturnCode_t::RETCODE_OK &&
-           matched.current_count == 0 && std::chrono::steady_clock::now() < until) {
-      struct timespec pause{0, 50000000};
-      nanosleep(&pause, nullptr);
-    }
-    if (matched.current_count == 0) {
+    if (pixelrig::ground::wait_for_readers(downlink, 1, 10.0) == 0) {
       std::fprintf(stderr, "ground_link: no reader of the downlink within 10 s: %llu frames written, none delivered\n",
                    static_cast<unsigned long long>(down));
     }

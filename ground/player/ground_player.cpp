@@ -356,15 +356,10 @@ int main(int argc, char** argv) {
   }
   if (writer != nullptr && dds_wait_readers > 0) {
     // Volatile topic: frames written before a reader has matched never reach it.
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(dds_wait_s);
-    eprosima::fastdds::dds::PublicationMatchedStatus status;
-    while (writer->get_publication_matched_status(status) == ReturnCode_t::RETCODE_OK &&
-           status.current_count < dds_wait_readers && std::chrono::steady_clock::now() < until && !g_stop) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (status.current_count < dds_wait_readers) {
-      std::fprintf(stderr, "ground_player: only %d DDS reader(s) after %.1f s; replaying anyway\n",
-                   status.current_count, dds_wait_s);
+    const int matched = pixelrig::ground::wait_for_readers(writer, dds_wait_readers, dds_wait_s, &g_stop);
+    if (matched < dds_wait_readers) {
+      std::fprintf(stderr, "ground_player: only %d DDS reader(s) after %.1f s; replaying anyway\n", matched,
+                   dds_wait_s);
     }
   }
   if (rt_priority > 0) {
