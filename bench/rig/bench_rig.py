@@ -8,7 +8,8 @@ clock.csv, so start-up is left out). Prints the medians: steps per second of eac
 loop's fraction of the raw rate (goal: at least half), each scenario's speed against real
 time, and where a step's wall time goes (sim_bridge's step_wall_s: the plant's physics,
 sampling and encoding the sensors, sending their frames and the tick, ROS publishing,
-waiting for fsw's ack, for the cage's), which says what limits the rate."""
+waiting for fsw's ack, for the cage's), and each process's CPU time per step (sampled from
+/proc over the same steady part): together they say what limits the rate."""
 import argparse
 import json
 import statistics
@@ -50,6 +51,15 @@ def steady_rate(run_folder, step_s):
     return sim / step_s / wall if wall > 0 else float("nan")
 
 
+CPU_PARTS = ("sim_bridge", "fsw", "cage_node", "candump", "ground_link", "ground_recorder", "rosbag", "rosmaster")
+
+
+def cpu_ms_per_step(doc):
+    """ms of CPU per step of each process of the rig over the steady part of the run (the
+    summary's cpu_ms_per_step, sampled from /proc by the run loop), or None."""
+    return doc.get("cpu_ms_per_step") or None
+
+
 PHASES = ("plant", "sensors", "send", "publish", "wait_fsw", "wait_cage")
 PHASE_HEADS = ("plant", "sensors", "send", "ros", "wait fsw", "wait cage")
 
@@ -76,6 +86,7 @@ def main():
     names = a.scenarios or sorted(scenario.shipped())
     raw, full = [], {n: [] for n in names}
     phases = {n: [] for n in names}
+    cpu = {n: [] for n in names}
     out = Path(tempfile.mkdtemp(prefix="bench-rig-", dir=ROOT / ".pixelrig"))
     for r in range(a.repeats):
         rp = raw_pingpong(build, a.raw_steps)
@@ -88,6 +99,7 @@ def main():
             rate = steady_rate(out / f"{n}-{r}", sc.step_s)
             full[n].append((rate, sc.step_s, doc.get("rig_ok")))
             phases[n].append(step_phases_ms(out / f"{n}-{r}"))
+            cpu[n].append(cpu_ms_per_step(doc))
             print(f"bench rig: repeat {r + 1}/{a.repeats}: {n}: {rate:.0f} steps/s (rig {'ok' if doc.get('rig_ok') else 'FAILED'})",
                   file=sys.stderr, flush=True)
     raw_med = statistics.median(raw)
@@ -112,6 +124,16 @@ def main():
         rows = [x for x in phases[n] if x]
         if rows:
             print(f"{n:34s} " + " ".join(f"{statistics.median(r[i] for r in rows):9.2f}" for i in range(len(PHASES))))
+    print(f"\nCPU time per step of each process (ms, medians; the last 80 % of each run)")
+    print(f"{'loop':34s} " + " ".join(f"{h[:9]:>9s}" for h in CPU_PARTS))
+    for n in names:
+        rows = [x for x in cpu[n] if x]
+        if rows:
+            cells = []
+            for part in CPU_PARTS:
+                vals = [r[part] for r in rows if part in r]
+                cells.append(f"{statistics.median(vals):9.3f}" if vals else f"{'-':>9s}")
+            print(f"{n:34s} " + " ".join(cells))
     print(f"(goal: the full loop at least half the raw rate; run folders in {out})")
 
 

@@ -48,4 +48,8 @@ def test_short_run_meets_every_criterion(name, tmp_path, capsys):
         assert ": <span class=\"PASSED\">PASSED</span>" in page
         assert page.count("<img src='data:image/png;base64,") >= 6, "the report's plots are missing"
     assert json.loads((tmp_path / name / "summary.json").read_text())["passed"] is True
+    # Where the run's time went: its phases, and the CPU of the loop's parts per step.
+    assert set(doc["wall_phases_s"]) >= {"start", "flight", "stop", "judge", "move"}, doc["wall_phases_s"]
+    assert doc["cpu_ms_per_step"].get("fsw", 0) > 0 and doc["cpu_ms_per_step"].get("sim_bridge", 0) > 0, \
+        doc["cpu_ms_per_step"]
     assert (tmp_path / name / "bus.log").stat().st_size > 0

@@ -72,6 +72,17 @@ class Child:
     def poll(self):
         return self.proc.poll()
 
+    def cpu_s(self):
+        """CPU time (user + system, s) the process and its waited-for children have used so
+        far, from /proc/<pid>/stat; None once it has exited. Read before stop(): it says which
+        part of the loop limits the step rate (./pixelrig bench rig prints it per step)."""
+        try:
+            fields = Path(f"/proc/{self.proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            return None
+        # After the ')' of the name: field 3 (state) is fields[0]; utime..cstime are 14..17.
+        return sum(int(v) for v in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+
     def stop(self, sig=signal.SIGINT, timeout=15.0):
         if self.proc.poll() is None:
             try:
@@ -158,6 +169,8 @@ class Rig:
         self.sim_bridge = None
         self._killed = {}       # name -> Child: killed by kill(), not yet restarted
         self.restarted = []     # the Children restart() started
+        self._cpu_from = None   # (sim time, {name: CPU s}): the first sample_cpu() past its mark
+        self._cpu_to = None     # the latest one
         # The recordings (ground store, rosbag, bus log) are written where they are fast and
         # safe: on the VM route the repository is a 9p share of the host, slow to write at the
         # loop's rate, and it lacks the shared memory (mmap of the -shm file) that SQLite's WAL
@@ -270,6 +283,29 @@ class Rig:
         """Whether a restarted part has said its ready line (a part without one: at once)."""
         line = self.READY_LINES.get(child.name)
         return line is None or line in Path(child.log_path).read_text(errors="replace")
+
+    def sample_cpu(self, sim_time_s, from_s):
+        """Samples every part's CPU time (the run loop calls it about once a second); the
+        first sample at or past sim time from_s starts the steady window, so start-up is
+        left out. A part that has exited keeps its last sample (sim_bridge ends the run)."""
+        now = {c.name: c.cpu_s() for c in self.children}
+        now = {n: v for n, v in now.items() if v is not None}
+        if self._cpu_from is None:
+            if sim_time_s >= from_s:
+                self._cpu_from = (sim_time_s, now)
+            return
+        merged = dict(self._cpu_to[1]) if self._cpu_to else {}
+        merged.update(now)
+        self._cpu_to = (sim_time_s, merged)
+
+    def cpu_per_sim_s(self):
+        """{name: CPU seconds per simulated second} over the steady window, or {} when the
+        run was too short to have one. Times the step gives CPU per step."""
+        if not (self._cpu_from and self._cpu_to) or self._cpu_to[0] <= self._cpu_from[0]:
+            return {}
+        span = self._cpu_to[0] - self._cpu_from[0]
+        return {n: round((v - self._cpu_from[1][n]) / span, 6)
+                for n, v in self._cpu_to[1].items() if n in self._cpu_from[1]}
 
     def check(self):
         """None while running; sim_bridge's exit status once it has finished. Raises RigError

@@ -44,7 +44,7 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
     sc = scenario_mod.load(scenario_name, short=short, seed=seed, duration_s=duration_s)
     run = report.RunFolder(Path(out_dir).resolve())
     mission_path, scenario_path = scenario_mod.write_run_files(sc, run.path)
-    mission = yaml.safe_load(mission_path.read_text())  # as flown (epoch included)
+    mission = yaml.load(mission_path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # as flown
     prog = programs(build)
     flight = flight_build.prepare(fsw, run.path, prog["fsw"], mission=sc.mission, mission_path=mission_path,
                                   known_hosts=known_hosts, identity=identity, run_s=sc.duration_s)
@@ -82,6 +82,15 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         for s in old:
             signal.signal(s, on_signal)
     wall0 = time.monotonic()
+    # Where a run's wall time goes, besides the flight: start-up, stop, judging, the report
+    # (the summary's wall_phases_s; under the VM the fixed costs can exceed a short flight).
+    phases, phase_t = {}, [time.monotonic()]
+
+    def phase(name):
+        now = time.monotonic()
+        phases[name] = round(phases.get(name, 0.0) + now - phase_t[0], 2)
+        phase_t[0] = now
+
     rig_error = None
     try:
         calibration = run.path / "cage_calibration.yaml"
@@ -98,11 +107,13 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         rig.start(scenario_path, mission_path, sc.mission, sc.cage, sc.step_s, calibration, flight,
                   before_plant=monitor_and_uplink)
         watch = TotalsWatch(run.truth_csv, sc.criteria) if stop_at_decided_failure else None
+        phase("start")
         if sc.rig_faults:
             rig_faults = RigFaults(sc.rig_faults, rig, mon, run.path / "rig_faults.json",
                                    progress=(lambda text: print(f"campaign: {sc.name}: {text}", file=sys.stderr,
                                                                 flush=True)) if progress else None)
         next_watch = 0.0
+        next_cpu = 0.0
         wall0 = time.monotonic()
         next_line = wall0 + (2.0 if sys.stderr.isatty() else 10.0)
         while True:
@@ -116,6 +127,10 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
             if rc is not None:
                 break
             now = time.monotonic()
+            if now >= next_cpu:
+                # CPU per part over the steady 80 % of the run: what limits the step rate.
+                next_cpu = now + 1.0
+                rig.sample_cpu(mon.sim_time_s, 0.2 * sc.duration_s)
             if watch and now >= next_watch:
                 next_watch = now + 2.0
                 hit = watch.poll()
@@ -139,6 +154,7 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         rig_error = f"{type(e).__name__}: {e}"
     finally:
         wall = time.monotonic() - wall0
+        phase("flight" if "start" in phases else "start")
         if rig_faults:
             rig_faults.finish(rig_error or "the flight ended first")
             facts["rig_faults"] = rig_faults.records
@@ -148,11 +164,13 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
             mon.close()
             mon.write_clock(run.clock)
         statuses = rig.stop()
+        phase("stop")
         if threading_main():
             for s, h in old.items():
                 signal.signal(s, h)
     facts["wall_s"] = round(wall, 2)
     facts["exit_statuses"] = statuses
+    facts["cpu_ms_per_step"] = {n: round(1e3 * v * sc.step_s, 3) for n, v in rig.cpu_per_sim_s().items()}
     facts["telecommands_sent"] = [
         f"{seq}: {spec.describe()} -> " + ((result or "no TcAck seen") if seq else "never sent")
         + (f" ({n} transmissions)" if n > 1 else "")
@@ -195,9 +213,11 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         cage = records.load_cage(rig.cage_bag_path) if sc.cage else None
         ctx = criteria_mod.Context(truth, telemetry, plant_summary, mission, sc, run.path, prog, cage)
         verdicts = criteria_mod.judge(ctx, sc.criteria)
+        phase("judge")
         doc = report.write_summary(run, facts, verdicts)
         if html:
             report.write_html(run, ctx, doc)
+            phase("report")
     except (records.RecordError, criteria_mod.CriterionError) as e:
         facts["judge_error"] = str(e)
         facts["rig_ok"] = False
@@ -206,7 +226,9 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         rig.finish()
     except OSError as e:
         facts["store_error"] = f"the recordings could not be moved into {run.path}: {e}; they are in {rig.scratch}"
-        report.write_summary(run, facts, verdicts)
+    phase("move")
+    facts["wall_phases_s"] = phases
+    doc = report.write_summary(run, facts, verdicts)
     if interrupted:
         raise KeyboardInterrupt
     return doc
