@@ -98,12 +98,16 @@ class CampaignScenario:
         return 2 * 3.141592653589793 * (a ** 3 / 3.986004418e14) ** 0.5
 
 
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def shipped():
     """The shipped campaign scenarios (those with criteria), by name."""
     out = {}
     for p in sorted(SCENARIO_DIR.glob("*.yaml")):
         try:
-            data = yaml.safe_load(p.read_text()) or {}
+            # libyaml's loader: the pure-Python one took 5 s for the shipped files in the VM.
+            data = yaml.load(p.read_text(), Loader=_FAST_LOADER) or {}
         except yaml.YAMLError:
             continue
         if isinstance(data, dict) and isinstance(data.get("criteria"), list) and data["criteria"]:
