@@ -10,6 +10,7 @@
 #include <sys/uio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -157,6 +158,9 @@ Error Socket::open(const char* interface, const Filter* filters, std::size_t fil
       ok = errno == ENOPROTOOPT;
     }
   }
+  if (ok && options.count_drops) {
+    ok = ::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) == 0;
+  }
   if (ok && options.receive_buffer_bytes > 0) {
     // SO_RCVBUFFORCE (root) passes rmem_max; fall back to the capped SO_RCVBUF.
     ok = ::setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &options.receive_buffer_bytes,
@@ -278,12 +282,90 @@ Error Socket::receive(Frame& frame, int timeout_ms) noexcept {
   return e == Error::would_block ? Error::timeout : e;
 }
 
+namespace {
+
+// Room for one receive time stamp and one drop count (SO_RXQ_OVFL) per frame, on the stack.
+constexpr std::size_t kControlBytes =
+    CMSG_SPACE(sizeof(timespec) > sizeof(timeval) ? sizeof(timespec) : sizeof(timeval)) +
+    CMSG_SPACE(sizeof(std::uint32_t));
+
+// The stamp (ns, CLOCK_REALTIME) and drop count a received message carries.
+void read_control(msghdr& message, std::uint64_t& stamp, std::uint32_t& dropped) noexcept {
+  for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      stamp = static_cast<std::uint64_t>(ts.tv_sec) * 1000000000u + static_cast<std::uint64_t>(ts.tv_nsec);
+    } else if (c->cmsg_type == SCM_TIMESTAMP) {
+      timeval tv{};
+      std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
+      stamp = static_cast<std::uint64_t>(tv.tv_sec) * 1000000000u + static_cast<std::uint64_t>(tv.tv_usec) * 1000u;
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+    }
+  }
+}
+
+// One of ours from the kernel's frame, error frames as frames (error = true).
+void decode(const can_frame& raw, std::uint64_t stamp, Frame& frame) noexcept {
+  frame.error = (raw.can_id & CAN_ERR_FLAG) != 0;
+  frame.extended = !frame.error && (raw.can_id & CAN_EFF_FLAG) != 0;
+  frame.remote = !frame.error && (raw.can_id & CAN_RTR_FLAG) != 0;
+  frame.id = raw.can_id & (frame.error ? CAN_ERR_MASK : frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+  frame.length = raw.can_dlc > CAN_MAX_DLEN ? CAN_MAX_DLEN : raw.can_dlc;
+  frame.data = {};
+  std::memcpy(frame.data.data(), raw.data, frame.length);
+  frame.timestamp_ns = stamp;
+}
+
+}  // namespace
+
+std::size_t Socket::receive_batch(Frame* frames, std::size_t max, Error& error) noexcept {
+  error = Error::none;
+  if (fd_ < 0) {
+    error = Error::not_open;
+    return 0;
+  }
+  constexpr std::size_t kChunk = 32;
+  std::size_t got = 0;
+  while (got < max) {
+    can_frame raw[kChunk];
+    iovec io[kChunk];
+    alignas(cmsghdr) unsigned char control[kChunk][kControlBytes];
+    mmsghdr messages[kChunk];
+    const std::size_t n = std::min(kChunk, max - got);
+    for (std::size_t i = 0; i < n; ++i) {
+      io[i] = iovec{&raw[i], sizeof raw[i]};
+      messages[i] = mmsghdr{};
+      messages[i].msg_hdr.msg_iov = &io[i];
+      messages[i].msg_hdr.msg_iovlen = 1;
+      messages[i].msg_hdr.msg_control = control[i];
+      messages[i].msg_hdr.msg_controllen = sizeof control[i];
+    }
+    const int r = ::recvmmsg(fd_, messages, static_cast<unsigned>(n), MSG_DONTWAIT, nullptr);
+    if (r < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK) error = fail(errno);
+      return got;
+    }
+    for (int i = 0; i < r; ++i) {
+      if (messages[i].msg_len != sizeof(can_frame)) {  // not a classic frame
+        error = Error::io_error;
+        return got;
+      }
+      std::uint64_t stamp = 0;
+      read_control(messages[i].msg_hdr, stamp, dropped_);
+      decode(raw[i], stamp, frames[got++]);
+    }
+    if (static_cast<std::size_t>(r) < n) return got;  // drained
+  }
+  return got;
+}
+
 Error Socket::receive_now(Frame& frame) noexcept {
   can_frame raw{};
   iovec io{&raw, sizeof raw};
-  // Room for one SCM_TIMESTAMPNS (or SCM_TIMESTAMP) control message; on the stack, not the heap.
-  alignas(cmsghdr) unsigned char control[CMSG_SPACE(sizeof(timespec) > sizeof(timeval) ? sizeof(timespec)
-                                                                                          : sizeof(timeval))];
+  alignas(cmsghdr) unsigned char control[kControlBytes];
   msghdr message{};
   message.msg_iov = &io;
   message.msg_iovlen = 1;
@@ -294,30 +376,14 @@ Error Socket::receive_now(Frame& frame) noexcept {
   if (n != static_cast<ssize_t>(sizeof raw)) return Error::io_error;  // not a classic frame
 
   std::uint64_t stamp = 0;
-  for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-      timespec ts{};
-      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-      stamp = static_cast<std::uint64_t>(ts.tv_sec) * 1000000000u + static_cast<std::uint64_t>(ts.tv_nsec);
-    } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
-      timeval tv{};
-      std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
-      stamp = static_cast<std::uint64_t>(tv.tv_sec) * 1000000000u + static_cast<std::uint64_t>(tv.tv_usec) * 1000u;
-    }
-  }
+  read_control(message, stamp, dropped_);
   if (raw.can_id & CAN_ERR_FLAG) {
     last_error_frame_.error_class = raw.can_id & CAN_ERR_MASK;
     std::memcpy(last_error_frame_.data.data(), raw.data, sizeof raw.data);
     last_error_frame_.timestamp_ns = stamp;
     return classify(raw.can_id & CAN_ERR_MASK);
   }
-  frame.extended = (raw.can_id & CAN_EFF_FLAG) != 0;
-  frame.remote = (raw.can_id & CAN_RTR_FLAG) != 0;
-  frame.id = raw.can_id & (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
-  frame.length = raw.can_dlc > CAN_MAX_DLEN ? CAN_MAX_DLEN : raw.can_dlc;
-  frame.data = {};
-  std::memcpy(frame.data.data(), raw.data, frame.length);
-  frame.timestamp_ns = stamp;
+  decode(raw, stamp, frame);
   return Error::none;
 }
 

@@ -59,9 +59,9 @@ struct Frame {
   std::uint32_t id = 0;        // 11-bit (or 29-bit if extended) identifier, no flag bits
   bool extended = false;
   bool remote = false;
-  // Send only: an error frame, id = its CAN_ERR_* class bits, data = the detail bytes. A
-  // controller makes its own; the rig sends them to inject bus faults (a receiver gets
-  // them as typed errors, never as frames).
+  // An error frame, id = its CAN_ERR_* class bits, data = the detail bytes. A controller
+  // makes its own; the rig sends them to inject bus faults. receive() gives them as typed
+  // errors, never as frames; receive_batch(), for recorders of the whole bus, as frames.
   bool error = false;
   std::uint8_t length = 0;     // 0..8
   std::array<std::uint8_t, 8> data{};
@@ -86,6 +86,7 @@ struct Options {
   int receive_buffer_bytes = 0;   // 0: kernel default; a flood needs ~4 MiB
   bool receive_own_frames = false;
   bool report_error_frames = true;
+  bool count_drops = false;       // SO_RXQ_OVFL: dropped() counts what the full buffer lost
 };
 
 class Socket {
@@ -116,6 +117,14 @@ class Socket {
   // Waits up to timeout_ms (0: poll once; negative: wait indefinitely) for one frame.
   // A controller error frame is returned as its typed Error (see last_error_frame()).
   [[nodiscard]] Error receive(Frame& frame, int timeout_ms) noexcept;
+  // Non-blocking: every frame the socket holds, up to max, in as few system calls as it can
+  // (recvmmsg, 32 each), error frames included as frames (error = true). For a recorder
+  // that drains on a timer rather than waking for each frame. Returns how many; error is
+  // none when the socket is empty (or max was reached), else why it stopped.
+  [[nodiscard]] std::size_t receive_batch(Frame* frames, std::size_t max, Error& error) noexcept;
+  // With Options::count_drops: frames the kernel dropped for this socket (its receive
+  // buffer full) since it opened, as of the last frame received.
+  std::uint32_t dropped() const noexcept { return dropped_; }
 
   const ErrorFrame& last_error_frame() const noexcept { return last_error_frame_; }
   int last_errno() const noexcept { return last_errno_; }
@@ -131,6 +140,7 @@ class Socket {
   int fd_ = -1;
   int last_errno_ = 0;
   bool error_frames_reported_ = false;
+  std::uint32_t dropped_ = 0;
   ErrorFrame last_error_frame_{};
 };
 
