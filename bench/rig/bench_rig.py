@@ -51,7 +51,7 @@ def steady_rate(run_folder, step_s):
     return sim / step_s / wall if wall > 0 else float("nan")
 
 
-CPU_PARTS = ("sim_bridge", "fsw", "cage_node", "candump", "ground_link", "ground_recorder", "rosbag", "rosmaster")
+CPU_PARTS = ("sim_bridge", "fsw", "cage_node", "bus_log", "ground_link", "ground_recorder", "rosbag", "rosmaster")
 
 
 def cpu_ms_per_step(doc):

@@ -1,5 +1,5 @@
 """CI's HIL campaign: the short version of every shipped scenario on the whole rig (rosmaster,
-sim_bridge, cage_node where the scenario has it, fsw, ground link and recorder, candump,
+sim_bridge, cage_node where the scenario has it, fsw, ground link and recorder, bus_log,
 rosbag) over vcan0, judged against its criteria. Fails if any criterion fails or the rig
 does; prints each verdict. Needs vcan0 and the release build: run under bus/vcan-run."""
 import json

@@ -6,7 +6,7 @@
     truth.bag                     rosbag of /plant/truth (/plant/state every output.interval_s)
     cage.bag                      rosbag of /cage/status (the cage in the loop)
     truth.csv                     the plant's time series with the run totals (sim_bridge)
-    bus.log                       candump -L log of every frame on the bus
+    bus.log                       every frame on the bus (bus_log, candump -L's format)
     clock.csv                     wall time -> simulated time (StepTick)
     plant_summary.json            sim_bridge's final summary
     summary.json                  each criterion: measured, expected, pass/fail; the run's facts
@@ -221,6 +221,6 @@ tr.fail td:nth-child(4){{color:#c00;font-weight:bold}} table.build tr.mismatch t
 <h2>Criteria</h2><table><tr><th>criterion</th><th>measured</th><th>expected</th><th>result</th><th>detail</th></tr>{''.join(rows)}</table>
 <h2>Plots</h2>{plots}
 <h2>Run</h2><table>{facts}</table>
-<p>Files: store/ (ground store), truth.bag (rosbag), cage.bag (with the cage), truth.csv, bus.log (candump), summary.json, logs/.
+<p>Files: store/ (ground store), truth.bag (rosbag), cage.bag (with the cage), truth.csv, bus.log (every frame, candump -L format), summary.json, logs/.
 Written {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}.</p></body></html>"""
     run.html.write_text(page)

@@ -2,7 +2,7 @@
 stopped producers first and the downlink last (Rig.stop), each with its own log file in the run folder.
 
   rosmaster (127.0.0.1:port) -> rosbag record (/cage/status, if the cage is in the loop) ->
-  candump (bus log) -> ground_link -> ground_recorder (the ground store) -> fsw ->
+  bus_log (the bus log) -> ground_link -> ground_recorder (the ground store) -> fsw ->
   cage_node (if in the loop) -> sim_bridge (writes the truth bag and CSV itself)
 
 sim_bridge is the master of time (stepped) and the last to start: it waits for its
@@ -36,6 +36,7 @@ def programs(build=None):
         "fsw": b / "firmware" / "fsw" / "app" / "fsw",
         "sim_bridge": b / "sim_bridge" / "node" / "sim_bridge",
         "cage_node": b / "hil" / "cage" / "node" / "cage_node",
+        "bus_log": b / "bus" / "bus_log",
         "ground_link": b / "ground" / "ground_link",
         "ground_recorder": b / "ground" / "ground_recorder",
         "ground_dds_pipe": b / "ground" / "ground_dds_pipe",
@@ -124,22 +125,6 @@ def wait_port(port, child, timeout_s):
     raise RigError(f"{child.name} did not open 127.0.0.1:{port} within {timeout_s:g} s")
 
 
-def wait_still(path, still_s, timeout_s):
-    """Until the file has not grown for still_s (or timeout_s has passed)."""
-    deadline = time.monotonic() + timeout_s
-    size, since = -1, time.monotonic()
-    while time.monotonic() < deadline:
-        try:
-            now_size = Path(path).stat().st_size
-        except OSError:
-            return
-        if now_size != size:
-            size, since = now_size, time.monotonic()
-        elif time.monotonic() - since >= still_s:
-            return
-        time.sleep(0.05)
-
-
 def wait_log(child, text, timeout_s):
     """Until text appears in the child's log (a ready line)."""
     deadline = time.monotonic() + timeout_s
@@ -223,9 +208,10 @@ class Rig:
             # is sim_bridge's own (a recorder idles at a fifth of a VM core).
             self._start("rosbag", ["/usr/lib/rosbag/record", "--quiet", "--min-space", "50M",
                                    "-O", self.cage_bag_path, "/cage/status"])
-        # Every frame, and the controllers' error frames too (",#FFFFFFFF": the error mask; the
-        # plant's error_frames faults put them on the bus, and they are fsw's input).
-        self._start("candump", ["candump", "-L", f"{self.interface},#FFFFFFFF"], stdout_path=self.bus_log_path)
+        # Every frame, and the controllers' error frames too (the plant's error_frames faults
+        # put them on the bus, and they are fsw's input), as candump -L writes them; drained
+        # every 20 ms instead of waking per frame as candump did (bus/log/bus_log.cpp).
+        self._start("bus_log", [self.prog["bus_log"], self.interface], stdout_path=self.bus_log_path)
         dds = ["--domain", self.dds_domain]
         self._start("ground_link", [self.prog["ground_link"], "--can", self.interface] + dds)
         self._start("ground_recorder", [self.prog["ground_recorder"], "--store", self.store_path, "--dds"] + dds)
@@ -327,7 +313,7 @@ class Rig:
     # the recorder (it stores what it holds), the cage's bag, the master. Under load the link
     # and the recorder run seconds of flight behind the bus; stopping the recorder before the
     # link lost the run's tail (CI, 18348e8: no HkMode in the last 5-7 s of two runs).
-    STOPPED_LAST = ("candump", "ground_link", "ground_recorder", "rosbag", "rosmaster")
+    STOPPED_LAST = ("bus_log", "ground_link", "ground_recorder", "rosbag", "rosmaster")
 
     def stop(self):
         """Stops the producers newest first, then STOPPED_LAST in its order; returns
@@ -337,11 +323,7 @@ class Rig:
         rest = sorted((c for c in self.children if c.name in rank), key=lambda c: rank[c.name])
         out = {}
         for c in producers + rest:
-            if c.name == "candump":
-                # candump ends on SIGINT without reading what its socket still holds: once
-                # the producers are stopped, it has read everything when its log stops growing.
-                wait_still(self.bus_log_path, still_s=0.3, timeout_s=10.0)
-            out[c.name] = c.stop()
+            out[c.name] = c.stop()  # bus_log drains its socket until the bus is quiet
         self.children = []
         return out
 

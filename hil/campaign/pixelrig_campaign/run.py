@@ -12,7 +12,7 @@ from . import flight_build, records, report, scenario as scenario_mod
 from .early_stop import TotalsWatch
 from .monitor import BusMonitor, Commander
 from .rig_faults import RigFaults
-from .rig import ROOT, Rig, RigError, programs
+from .rig import ROOT, Rig, RigError, programs, tail
 
 KEY_FILE = ROOT / "config" / "fsw" / "development.key"
 
@@ -170,6 +170,10 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
                 signal.signal(s, h)
     facts["wall_s"] = round(wall, 2)
     facts["exit_statuses"] = statuses
+    if statuses.get("bus_log") not in (0, None) and rig_error is None:
+        # The bus log is the run's witness of what fsw sent (downlink_shortfall, verify-target):
+        # one that lacks frames the kernel dropped cannot vouch for the run.
+        rig_error = f"bus_log failed (exit status {statuses['bus_log']}): {tail(rig.logs / 'bus_log.log', 3)}"
     facts["cpu_ms_per_step"] = {n: round(1e3 * v * sc.step_s, 3) for n, v in rig.cpu_per_sim_s().items()}
     facts["telecommands_sent"] = [
         f"{seq}: {spec.describe()} -> " + ((result or "no TcAck seen") if seq else "never sent")

@@ -2,19 +2,17 @@
 its own order, and a store that holds less than the bus carried is a rig error. (CI at
 18348e8 lost the last 5-7 s of telemetry of two runs: the recorder was stopped before the
 link that fed it.)"""
-import threading
-import time
 
 from pixelrig_campaign import records
 from pixelrig_campaign.records import Series
-from pixelrig_campaign.rig import Child, Rig, wait_still
+from pixelrig_campaign.rig import Child, Rig
 from pixelrig_msgs import codec
 
 
 def test_producers_stop_first_then_the_downlink_in_its_order(tmp_path, monkeypatch):
     rig = Rig.__new__(Rig)
     rig.children, rig.bus_log_path = [], tmp_path / "bus.log"
-    started = ["rosmaster", "rosbag", "candump", "ground_link", "ground_recorder", "fsw", "cage_node", "sim_bridge"]
+    started = ["rosmaster", "rosbag", "bus_log", "ground_link", "ground_recorder", "fsw", "cage_node", "sim_bridge"]
     stopped = []
     for name in started:
         c = Child.__new__(Child)
@@ -22,28 +20,10 @@ def test_producers_stop_first_then_the_downlink_in_its_order(tmp_path, monkeypat
         rig.children.append(c)
     monkeypatch.setattr(Child, "stop", lambda self: stopped.append(self.name) or 0)
     statuses = rig.stop()
-    assert stopped == ["sim_bridge", "cage_node", "fsw", "candump", "ground_link", "ground_recorder",
+    assert stopped == ["sim_bridge", "cage_node", "fsw", "bus_log", "ground_link", "ground_recorder",
                        "rosbag", "rosmaster"]
     assert statuses == dict.fromkeys(started, 0)
     assert rig.children == []
-
-
-def test_wait_still_returns_once_the_file_stops_growing(tmp_path):
-    log = tmp_path / "bus.log"
-    log.write_text("")
-    def grow():
-        for _ in range(6):
-            with open(log, "a") as f:
-                f.write("x\n")
-            time.sleep(0.1)
-    t = threading.Thread(target=grow)
-    t0 = time.monotonic()
-    t.start()
-    wait_still(log, still_s=0.3, timeout_s=10)
-    seen = log.read_text()
-    t.join()
-    assert seen == "x\n" * 6, "returned while the file still grew"
-    assert time.monotonic() - t0 < 5
 
 
 def _telemetry(**counts):

@@ -214,7 +214,7 @@ def test_a_replay_carries_the_sequence_of_the_command_it_replays(tmp_path):
 
 @pytest.mark.parametrize("fault, match", [
     ({"at_s": 50.0, "restart": "cage"}, r"rig_faults\[0\]: must be \{at_s, restart, down_s\}"),
-    ({"at_s": 50.0, "restart": "candump", "down_s": 1.0}, r"restart: 'candump' is not a part the rig can restart"),
+    ({"at_s": 50.0, "restart": "bus_log", "down_s": 1.0}, r"restart: 'bus_log' is not a part the rig can restart"),
     ({"at_s": 0.0, "restart": "fsw", "down_s": 1.0}, r"at_s: must be a finite number in \(0"),
     ({"at_s": 300.0, "restart": "fsw", "down_s": 1.0}, r"at_s: 300 s is not before the end of the run \(240 s\)"),
     ({"at_s": 50.0, "restart": "fsw", "down_s": float("nan")}, r"down_s: must be a finite number"),
