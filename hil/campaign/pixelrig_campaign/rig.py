@@ -154,8 +154,10 @@ class Rig:
         self.sim_bridge = None
         self._killed = {}       # name -> Child: killed by kill(), not yet restarted
         self.restarted = []     # the Children restart() started
-        self._cpu_from = None   # (sim time, {name: CPU s}): the first sample_cpu() past its mark
-        self._cpu_to = None     # the latest one
+        # sample_cpu(): CPU seconds by process (pid: a restarted part is a new one), at the
+        # first sample of the steady window and at the latest; and the window's sim times.
+        self._cpu_at_start, self._cpu_latest = {}, {}
+        self._cpu_window = None
         # The recordings (ground store, rosbag, bus log) are written where they are fast and
         # safe: on the VM route the repository is a 9p share of the host, slow to write at the
         # loop's rate, and it lacks the shared memory (mmap of the -shm file) that SQLite's WAL
@@ -273,25 +275,30 @@ class Rig:
     def sample_cpu(self, sim_time_s, from_s):
         """Samples every part's CPU time (the run loop calls it about once a second); the
         first sample at or past sim time from_s starts the steady window, so start-up is
-        left out. A part that has exited keeps its last sample (sim_bridge ends the run)."""
-        now = {c.name: c.cpu_s() for c in self.children}
-        now = {n: v for n, v in now.items() if v is not None}
-        if self._cpu_from is None:
-            if sim_time_s >= from_s:
-                self._cpu_from = (sim_time_s, now)
+        left out. A part that has exited keeps its last sample (sim_bridge ends the run); a
+        part started again is a new process, counted from its start, under the same name."""
+        if self._cpu_window is None and sim_time_s < from_s:
             return
-        merged = dict(self._cpu_to[1]) if self._cpu_to else {}
-        merged.update(now)
-        self._cpu_to = (sim_time_s, merged)
+        for c in self.children:
+            cpu = c.cpu_s()
+            if cpu is None:
+                continue
+            if self._cpu_window is None:
+                self._cpu_at_start[c.proc.pid] = cpu
+            self._cpu_latest[c.proc.pid] = (c.name, cpu)
+        start = self._cpu_window[0] if self._cpu_window else sim_time_s
+        self._cpu_window = (start, sim_time_s)
 
     def cpu_per_sim_s(self):
         """{name: CPU seconds per simulated second} over the steady window, or {} when the
         run was too short to have one. Times the step gives CPU per step."""
-        if not (self._cpu_from and self._cpu_to) or self._cpu_to[0] <= self._cpu_from[0]:
+        if not self._cpu_window or self._cpu_window[1] <= self._cpu_window[0]:
             return {}
-        span = self._cpu_to[0] - self._cpu_from[0]
-        return {n: round((v - self._cpu_from[1][n]) / span, 6)
-                for n, v in self._cpu_to[1].items() if n in self._cpu_from[1]}
+        span = self._cpu_window[1] - self._cpu_window[0]
+        out = {}
+        for pid, (name, cpu) in self._cpu_latest.items():
+            out[name] = out.get(name, 0.0) + cpu - self._cpu_at_start.get(pid, 0.0)
+        return {name: round(v / span, 6) for name, v in out.items()}
 
     def check(self):
         """None while running; sim_bridge's exit status once it has finished. Raises RigError

@@ -12,7 +12,7 @@ IDLE = "import time\ntime.sleep(30)\n"
 
 def _rig(tmp_path, **programs):
     rig = Rig.__new__(Rig)
-    rig.children, rig._cpu_from, rig._cpu_to = [], None, None
+    rig.children, rig._cpu_at_start, rig._cpu_latest, rig._cpu_window = [], {}, {}, None
     for name, code in programs.items():
         rig.children.append(Child(name, [sys.executable, "-c", code], tmp_path / f"{name}.log", None, tmp_path))
     return rig
@@ -52,3 +52,27 @@ def test_a_part_that_has_exited_keeps_its_last_sample(tmp_path):
             c.stop()
     assert before > 0.0
     assert abs(after * 20.0 - before * 10.0) < 1e-9, (before, after)
+
+
+def test_a_part_started_again_adds_its_own_cpu_under_the_same_name(tmp_path):
+    # fsw killed and started again (a rig fault): the new process counts from its start,
+    # and the old one's CPU at the window's start is not taken off the new one's (that gave
+    # a negative figure in CI's cubedealps_rig_faults run).
+    rig = _rig(tmp_path, busy=BUSY)
+    try:
+        time.sleep(0.6)
+        rig.sample_cpu(1.0, from_s=1.0)       # the window starts with the old one's 0.6 s
+        time.sleep(0.3)
+        rig.sample_cpu(2.0, from_s=1.0)
+        first = rig.cpu_per_sim_s()["busy"]
+        rig.children[0].stop()
+        rig.children = [Child("busy", [sys.executable, "-c", BUSY], tmp_path / "busy2.log", None, tmp_path)]
+        time.sleep(0.2)
+        rig.sample_cpu(3.0, from_s=1.0)
+        both = rig.cpu_per_sim_s()["busy"]
+    finally:
+        for c in rig.children:
+            c.stop()
+    assert first > 0.0
+    # Over [1, 3] s: the old one's share of the window plus all of the new one's.
+    assert both * 2.0 > first * 1.0, (first, both)
