@@ -5,7 +5,7 @@ import sys
 import time
 from pathlib import Path
 
-import yaml
+from pixelrig_ground.yaml_file import load_yaml
 
 from . import criteria as criteria_mod
 from . import flight_build, records, report, scenario as scenario_mod
@@ -44,7 +44,7 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
     sc = scenario_mod.load(scenario_name, short=short, seed=seed, duration_s=duration_s)
     run = report.RunFolder(Path(out_dir).resolve())
     mission_path, scenario_path = scenario_mod.write_run_files(sc, run.path)
-    mission = yaml.load(mission_path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # as flown
+    mission = load_yaml(mission_path)  # as flown (epoch included)
     prog = programs(build)
     flight = flight_build.prepare(fsw, run.path, prog["fsw"], mission=sc.mission, mission_path=mission_path,
                                   known_hosts=known_hosts, identity=identity, run_s=sc.duration_s)
