@@ -1,5 +1,5 @@
 # hil/cage: the Helmholtz cage (README.md). One library per model folder, all ROS-free;
-# node/ holds the only ROS code (cage_node) and cage_calibrate.
+# node/ holds the programs: cage_node (the only ROS code), cage_calibrate and cage_bench.
 function(cage_library name)
   add_library(${name} STATIC ${ARGN})
   pixelrig_warnings(${name})
@@ -38,7 +38,7 @@ target_include_directories(cage_calibration PUBLIC calibration)
 target_link_libraries(cage_calibration PUBLIC cage_loop PRIVATE yaml-cpp)
 
 find_package(Threads REQUIRED)
-cage_library(cage_scpi scpi/scpi_client.cpp scpi/simulated_instrument.cpp)
+cage_library(cage_scpi scpi/scpi_client.cpp scpi/line_server.cpp scpi/simulated_instrument.cpp)
 target_include_directories(cage_scpi PUBLIC scpi)
 target_link_libraries(cage_scpi PUBLIC cage_power_supply Threads::Threads)
 
@@ -46,12 +46,16 @@ cage_library(cage_config config/cage_config.cpp)
 target_include_directories(cage_config PUBLIC config)
 target_link_libraries(cage_config PUBLIC cage_model cage_calibration PRIVATE yaml-cpp)
 
+cage_library(cage_lab bench/cage_bench.cpp)
+target_include_directories(cage_lab PUBLIC bench)
+target_link_libraries(cage_lab PUBLIC cage_model cage_scpi)
+
 add_subdirectory(node)
 
 if(PIXELRIG_BUILD_TESTS)
-  foreach(module coil power_supply magnetometer controller safety loop calibration scpi config)
+  foreach(module coil power_supply magnetometer controller safety loop calibration scpi config bench)
     add_executable(cage_${module}_test ${module}/test/${module}_test.cpp)
-    target_link_libraries(cage_${module}_test PRIVATE cage_config cage_scpi GTest::gtest_main)
+    target_link_libraries(cage_${module}_test PRIVATE cage_config cage_scpi cage_lab GTest::gtest_main)
     target_include_directories(cage_${module}_test PRIVATE model/test)
     target_compile_definitions(cage_${module}_test PRIVATE
       PIXELRIG_CAGE_CONFIG="${PROJECT_SOURCE_DIR}/config/cage/cage.yaml")

@@ -143,6 +143,10 @@ bool load_cage_config(const std::string& path, CageConfig& c, std::string& error
     c.node.can_interface = r.text("node.can_interface");
     c.node.magnetometer_frame_hz = r.number("node.magnetometer_frame_hz", 0.1, 1000.0);
     c.node.status_hz = r.number("node.status_hz", 0.1, 1000.0);
+    c.bench.rate_hz = r.number("bench.rate_hz", 1.0, 1e4);
+    c.bench.watchdog.enabled = true;
+    c.bench.watchdog.delay_s = r.number("bench.watchdog_delay_s", 0.01, 60.0);
+    c.bench.watchdog.ramp_a_per_s = r.number("bench.watchdog_ramp_a_per_s", 0.01, 1000.0);
   } catch (const std::exception& e) {
     error = path + ": " + e.what();
     return false;

@@ -8,6 +8,7 @@
 #include "cage_loop.hpp"
 #include "cage_model.hpp"
 #include "calibration.hpp"
+#include "supply_watchdog.hpp"
 
 namespace pixelrig::cage {
 
@@ -17,11 +18,21 @@ struct CageNodeParameters {
   double status_hz = 50.0;              //!< [Hz]
 };
 
+// The lab as a process of its own (bench/cage_bench.hpp, backend:=bench): the controller
+// runs over SCPI at rate_hz, since a loop over instruments' sockets costs round trips a
+// period (lab loops over SCPI run at 10-100 Hz, not the model backend's 1 kHz); each supply's
+// I/O watchdog is armed with watchdog.
+struct CageBenchParameters {
+  double rate_hz = 100.0;  //!< [Hz]
+  SupplyWatchdogSettings watchdog{true, 0.5, 2.0};
+};
+
 struct CageConfig {
   CageModelParameters model{};
   CageLoopParameters loop{};
   CalibrationPlan calibration{};
   CageNodeParameters node{};
+  CageBenchParameters bench{};
 };
 
 bool load_cage_config(const std::string& path, CageConfig& config, std::string& error);

@@ -1,4 +1,5 @@
-# hil/cage/node: cage_node (roscpp, the only ROS code of the cage) and cage_calibrate.
+# hil/cage/node: cage_node (roscpp, the only ROS code of the cage), cage_calibrate and
+# cage_bench (the lab as a process of its own).
 set(cage_defaults
   PIXELRIG_CAGE_CONFIG="${PROJECT_SOURCE_DIR}/config/cage/cage.yaml"
   PIXELRIG_CAGE_CALIBRATION="${PROJECT_SOURCE_DIR}/.pixelrig/cage/calibration.yaml")
@@ -7,6 +8,11 @@ add_executable(cage_calibrate cage_calibrate.cpp)
 target_link_libraries(cage_calibrate PRIVATE cage_config cage_scpi)
 target_compile_definitions(cage_calibrate PRIVATE ${cage_defaults})
 pixelrig_warnings(cage_calibrate)
+
+add_executable(cage_bench cage_bench_main.cpp)
+target_link_libraries(cage_bench PRIVATE cage_config cage_lab)
+target_compile_definitions(cage_bench PRIVATE ${cage_defaults})
+pixelrig_warnings(cage_bench)
 
 find_package(roscpp REQUIRED)
 find_package(std_msgs REQUIRED)

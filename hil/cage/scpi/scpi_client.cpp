@@ -47,6 +47,20 @@ bool parse_measurement(const std::string& reply, double& value) {
   return true;
 }
 
+bool parse_field_reply(const std::string& reply, double (&field_t)[3]) {
+  double v[3];
+  std::size_t start = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t comma = reply.find(',', start);
+    if ((k < 2) != (comma != std::string::npos)) return false;  // exactly two commas
+    const std::size_t end = k < 2 ? comma : reply.size();
+    if (!parse_measurement(reply.substr(start, end - start), v[k])) return false;
+    start = end + 1;
+  }
+  for (int k = 0; k < 3; ++k) field_t[k] = v[k];
+  return true;
+}
+
 ScpiClient::~ScpiClient() { disconnect(); }
 
 void ScpiClient::disconnect() {

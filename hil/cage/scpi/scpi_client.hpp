@@ -30,6 +30,9 @@ bool take_reply_line(std::string& buffer, std::string& line);
 // parse_measurement: the value of a measurement reply (MEAS:CURR? etc.); false unless the
 // reply is one finite number (spaces around it allowed) below SCPI's not-a-number 9.9E37.
 bool parse_measurement(const std::string& reply, double& value);
+// parse_field_reply: a bench's MEAS:FIELD? reply, "x,y,z" [T]: three measurements as
+// parse_measurement reads them, comma separated, and nothing else; false otherwise.
+bool parse_field_reply(const std::string& reply, double (&field_t)[3]);
 
 class ScpiClient {
  public:

@@ -1,33 +1,21 @@
 #include "simulated_instrument.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
+
+#include "scpi_text.hpp"
 
 namespace pixelrig::cage {
 
 namespace {
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+using scpi_text::number;
+using scpi_text::trim;
+using scpi_text::upper;
+
 // SCPI mnemonics: the short form or the long form, any case. Returns the short form.
 std::string canonical(const std::string& header) {
   static const char* const forms[][2] = {{"VOLT", "VOLTAGE"}, {"CURR", "CURRENT"}, {"OUTP", "OUTPUT"},
@@ -59,11 +47,6 @@ std::string canonical(const std::string& header) {
 // The instrument's own clock: a lab supply's watchdog runs whatever the simulation's time does.
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6f", v);
-  return b;
 }
 }  // namespace
 
@@ -213,83 +196,7 @@ void SimulatedScpiSupply::check_watchdog() {
 }
 
 bool SimulatedScpiSupply::start(std::uint16_t port) {
-  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (listen_fd_ < 0) {
-    error_ = std::strerror(errno);
-    return false;
-  }
-  const int one = 1;
-  ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(port);
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);  // 127.0.0.1 only, never a routable address
-  socklen_t len = sizeof addr;
-  if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0 || ::listen(listen_fd_, 1) != 0 ||
-      ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
-    error_ = std::strerror(errno);
-    ::close(listen_fd_);
-    listen_fd_ = -1;
-    return false;
-  }
-  port_ = ntohs(addr.sin_port);
-  running_ = true;
-  thread_ = std::thread([this] { serve(); });
-  return true;
-}
-
-void SimulatedScpiSupply::stop() {
-  running_ = false;
-  if (thread_.joinable()) thread_.join();
-  if (listen_fd_ >= 0) ::close(listen_fd_);
-  listen_fd_ = -1;
-}
-
-void SimulatedScpiSupply::serve() {
-  int client = -1;
-  std::string buffer;
-  while (running_) {
-    if (drop_ && client >= 0) {
-      ::close(client);
-      client = -1;
-      buffer.clear();
-    }
-    drop_ = false;
-    check_watchdog();
-    pollfd p[2] = {{listen_fd_, POLLIN, 0}, {client, POLLIN, 0}};
-    if (::poll(p, client >= 0 ? 2 : 1, 20) <= 0) continue;
-    if (p[0].revents & POLLIN) {
-      const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-      if (fd >= 0) {
-        if (client >= 0) ::close(client);  // one client: a reconnecting driver wins
-        client = fd;
-        buffer.clear();
-        continue;
-      }
-    }
-    if (client < 0 || !(p[1].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-    char chunk[512];
-    const ssize_t n = ::recv(client, chunk, sizeof chunk, 0);
-    if (n <= 0) {
-      ::close(client);
-      client = -1;
-      buffer.clear();
-      continue;
-    }
-    buffer.append(chunk, static_cast<std::size_t>(n));
-    std::size_t eol;
-    while ((eol = buffer.find('\n')) != std::string::npos) {
-      const std::string line = buffer.substr(0, eol);
-      buffer.erase(0, eol + 1);
-      if (!responding_) continue;  // hung: swallow
-      const std::string reply = handle(line);
-      if (!reply.empty()) {
-        const std::string out = reply + "\n";
-        if (::send(client, out.data(), out.size(), MSG_NOSIGNAL) < 0) break;
-      }
-    }
-  }
-  if (client >= 0) ::close(client);
+  return server_.start(port, [this](const std::string& line) { return handle(line); }, [this] { check_watchdog(); });
 }
 
 }  // namespace pixelrig::cage

@@ -1,7 +1,7 @@
 // scpi: a simulated SCPI bench supply, served by the project over TCP on 127.0.0.1 only,
 // backed by a PowerSupplyModel of the cage model (the same physics as the default
-// backend). A real socket and a real parser: ScpiClient's tests and cage_node's lab
-// backend talk to it exactly as to an instrument. One client at a time, as many supplies.
+// backend). A real socket (line_server.hpp) and a real parser: ScpiClient's tests and
+// cage_node's lab backend talk to it exactly as to an instrument. One client at a time.
 //
 // Understood (short or long mnemonics, ';' separated, ':' root): *IDN?, *RST, *OPC?, VOLT <v>,
 // VOLT?, CURR <a>, CURR?, OUTP ON|OFF|1|0, OUTP?, OUTP:REL:POL NORM|REV, OUTP:REL:POL?,
@@ -11,17 +11,17 @@
 // range), -224 (illegal parameter value).
 // Fault injection: set_responding(false) swallows commands without acting or answering
 // (a hung instrument); drop_clients() closes the connection (a rebooted one).
+// Its watchdog runs on the instrument's own clock (CLOCK_MONOTONIC), whatever the
+// simulation's time does, as a lab supply's does.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <string>
-#include <thread>
 
-#include <functional>
-
+#include "line_server.hpp"
 #include "power_supply.hpp"
 #include "supply_watchdog.hpp"
 
@@ -37,11 +37,11 @@ class SimulatedScpiSupply {
 
   // Listens on 127.0.0.1:port (0: any free port; see port()). False with error() on failure.
   bool start(std::uint16_t port = 0);
-  void stop();
-  std::uint16_t port() const noexcept { return port_; }
-  const std::string& error() const noexcept { return error_; }
-  void set_responding(bool responding) { responding_ = responding; }
-  void drop_clients() { drop_ = true; }
+  void stop() { server_.stop(); }
+  std::uint16_t port() const noexcept { return server_.port(); }
+  const std::string& error() const noexcept { return server_.error(); }
+  void set_responding(bool responding) { server_.set_responding(responding); }
+  void drop_clients() { server_.drop_clients(); }
   // The watchdog as the lab set it up (off by default); false for settings it refuses.
   bool set_watchdog(const SupplyWatchdogSettings& settings);
   bool watchdog_tripped() const;
@@ -55,24 +55,17 @@ class SimulatedScpiSupply {
   std::string handle(const std::string& line);
 
  private:
-  void serve();
   std::string execute(const std::string& command);
   void push_error(const char* e);
   PowerSupplyModel& model_;
   std::mutex& mutex_;
-  int listen_fd_ = -1;
-  std::uint16_t port_ = 0;
-  std::thread thread_;
-  std::atomic<bool> running_{false};
-  std::atomic<bool> responding_{true};
-  std::atomic<bool> drop_{false};
-  std::string error_;
   std::deque<std::string> errors_;
   double current_a_ = 0.0;  //!< [A] magnitude set-point, as commanded
   int polarity_ = 1;
   SupplyWatchdog watchdog_;  // guarded by mutex_, as the model
   bool output_opened_by_watchdog_ = false;
   std::function<void(const std::string&)> log_;
+  ScpiLineServer server_;  // last: its thread stops before the state it serves goes
 };
 
 }  // namespace pixelrig::cage

@@ -230,3 +230,19 @@ TEST(ScpiDriver, ASilentControllerTripsTheWatchdogToASafeSupply) {
   std::lock_guard<std::mutex> lock(mu);
   EXPECT_DOUBLE_EQ(model.current_setpoint_a(), 0.5);
 }
+
+// A bench's MEAS:FIELD? reply: three numbers, two commas, nothing else (a NaN or SCPI's
+// not-a-number 9.9E37 is no reading; the backend then keeps the last one).
+TEST(ScpiParser, FieldReplies) {
+  double b[3] = {7.0, 7.0, 7.0};
+  ASSERT_TRUE(parse_field_reply("2.000000000e-05,-1.5e-06, 4.5e-05 ", b));
+  EXPECT_DOUBLE_EQ(b[0], 2e-5);
+  EXPECT_DOUBLE_EQ(b[1], -1.5e-6);
+  EXPECT_DOUBLE_EQ(b[2], 4.5e-5);
+  for (const char* bad : {"", "1,2", "1,2,3,4", "1,,3", "1,2,x", "nan,0,0", "9.9E37,0,0", "-113,\"Undefined header\"",
+                          "1;2;3"}) {
+    double v[3] = {7.0, 7.0, 7.0};
+    EXPECT_FALSE(parse_field_reply(bad, v)) << bad;
+    EXPECT_EQ(v[0], 7.0) << bad << ": a refused reply must leave the reading alone";
+  }
+}

@@ -44,3 +44,7 @@ node:
   can_interface: vcan0
   magnetometer_frame_hz: 10.0
   status_hz: 50.0
+bench:
+  rate_hz: 100.0
+  watchdog_delay_s: 0.5
+  watchdog_ramp_a_per_s: 2.0

@@ -47,3 +47,8 @@ node:
   can_interface: vcan0
   magnetometer_frame_hz: 10.0   # [Hz] real-time mode (the DBC's PixelrigRate); stepped: once per step
   status_hz: 50.0               # [Hz] /cage/status
+bench:                          # the lab as a process of its own (cage_bench; backend:=bench)
+  rate_hz: 100.0                # [Hz] the controller over SCPI: each period costs round trips
+                                # to four instruments (lab loops over SCPI: 10-100 Hz)
+  watchdog_delay_s: 0.5         # [s] each supply's I/O watchdog: silence that trips it
+  watchdog_ramp_a_per_s: 2.0    # [A/s] then its set-point ramps to zero, then the output opens
