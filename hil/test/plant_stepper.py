@@ -4,11 +4,12 @@
 Runs with Debian's /usr/bin/python3 (rospy); cantools and python-can come from the
 project venv's site-packages, pixelrig_msgs from msgs/ (the test sets PYTHONPATH).
 
-  plant_stepper.py OUT.json --steps N [--dt 0.05] [--channel vcan0]
+  plant_stepper.py OUT.json --steps N [--dt 0.05] [--channel vcan0] [--pause-at K --pause-s S]
 
 For k = 0..N-1: publishes /plant/state(k) (stamp k dt, field_body_t a field turning at
 1 deg/s), then waits for the cage's StepAck(k, participant 2) on the bus, recording the
-Magnetometer frames that arrived before it. The PlantState class is built from the .msg
+Magnetometer frames that arrived before it. --pause-at: before step K, S seconds of wall
+time with no step, as a plant waiting for fsw (the cage's keep-alive). The PlantState class is built from the .msg
 text by genpy.dynamic, so nothing has to be generated for Python. Writes a JSON summary.
 """
 import argparse
@@ -47,6 +48,8 @@ def main():
     ap.add_argument("--dt", type=float, default=0.05)
     ap.add_argument("--channel", default="vcan0")
     ap.add_argument("--timeout", type=float, default=20.0)
+    ap.add_argument("--pause-at", type=int, default=-1)
+    ap.add_argument("--pause-s", type=float, default=0.0)
     args = ap.parse_args()
     bus = can.Bus(interface="socketcan", channel=args.channel)
     PlantState = plant_state_class()
@@ -61,6 +64,8 @@ def main():
     print("ready", flush=True)
     steps = []
     for k in range(args.steps):
+        if k == args.pause_at:
+            time.sleep(args.pause_s)
         m = PlantState()
         m.header.stamp = rospy.Time.from_sec(k * args.dt)
         m.step = k

@@ -87,6 +87,8 @@ void CageLoop::step(double now_s) {
   backend_.advance(dt_s);
 }
 
+void CageLoop::hold(double now_s) { send(status_.command_a, status_.outputs_on, now_s); }
+
 void CageLoop::clear_faults(double now_s) { safety_.clear_faults(now_s); }
 
 void CageLoop::trip(Fault f, const std::string& why) {

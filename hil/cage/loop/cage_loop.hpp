@@ -68,6 +68,10 @@ class CageLoop {
   // One control period ending at now_s: controls, then lets the backend's time pass by
   // the control period.
   void step(double now_s);
+  // Sends the last command again, as it is (safety's limits applied), with no control
+  // update and no time passing: a keep-alive for supplies with an I/O watchdog while the
+  // loop has no period to run (stepped mode while the plant waits between steps).
+  void hold(double now_s);
   void clear_faults(double now_s);
   // Latches a fault and drives the outputs to zero at once.
   void trip(Fault f, const std::string& why);

@@ -7,7 +7,9 @@
 //   ~config       config/cage/cage.yaml of the source tree
 //   ~calibration  .pixelrig/cage/calibration.yaml (cage_calibrate's output); when the
 //                 file is missing, the node calibrates its simulated backend at start-up
-//   ~backend      model (default) | scpi_sim
+//   ~backend      model (default) | scpi_sim | bench (cage_bench, a process of its own: the
+//                 controller runs at the config's bench.rate_hz over SCPI)
+//   ~bench_port   the bench backend: cage_bench's first port (its ready line says it)
 //   ~time_mode    realtime (default: 1 kHz on the monotonic clock, Magnetometer frames at
 //                 node.magnetometer_frame_hz) | stepped (per /plant/state(k): sub-steps
 //                 at the control rate over the plant step, then the Magnetometer frame,
@@ -20,12 +22,19 @@
 // A wall-clock watchdog trips the stale-target fault: after safety.stale_target_s without
 // /plant/state in real time, after ~stepped_stale_target_s in stepped mode (the loop's own
 // rule, in loop time, covers the simulated side).
+// Keep-alive (the bench backend, stepped): the supplies' I/O watchdogs trip on silence, and
+// in stepped mode the loop is silent while the plant waits for fsw; so every kKeepAliveS of
+// wall time without a plant step the node sends the last command again (CageLoop::hold: no
+// control update, no time passing), as a lab controller keeps a watchdog fed while idle.
+// A cage_node started again mid-run is sent the pending step as it subscribes
+// (/plant/state is latched) and answers it: the plant, waiting for that ack, goes on.
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 
 #include "cage_setup.hpp"
@@ -40,6 +49,8 @@ namespace msgs = pixelrig::msgs;
 
 namespace {
 
+constexpr double kKeepAliveS = 0.05;  //!< [s] wall: well inside any supply watchdog's delay
+
 double monotonic_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -48,8 +59,9 @@ class CageNode {
  public:
   CageNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, const CageConfig& config, CageRig& rig,
            const Eigen::Matrix3d& gain, bool stepped, const std::string& can_interface, double plant_step_s,
-           double stepped_stale_s)
+           double stepped_stale_s, bool keep_alive)
       : config_(config), rig_(rig), loop_(config.loop, gain, *rig.backend), stepped_(stepped),
+        keep_alive_(stepped && keep_alive),
         plant_step_s_(plant_step_s),
         watchdog_limit_s_(stepped ? stepped_stale_s : config.loop.safety.stale_target_s) {
     if (const can::Error e = bus_.open(can_interface.c_str(), nullptr, 0, can::Options{}); e != can::Error::none) {
@@ -158,6 +170,9 @@ class CageNode {
   }
 
   void on_watchdog(const ros::WallTimerEvent&) {
+    if (keep_alive_ && monotonic_s() - last_state_wall_s_ >= kKeepAliveS) {
+      loop_.hold(loop_time_s_);
+    }
     if (loop_.status().state != LoopState::running || (loop_.status().faults & kFaultStaleTarget)) return;
     if (monotonic_s() - last_state_wall_s_ > watchdog_limit_s_) {
       loop_.trip(kFaultStaleTarget, "no /plant/state within the wall-clock watchdog's limit");
@@ -214,6 +229,7 @@ class CageNode {
   CageRig& rig_;
   CageLoop loop_;
   bool stepped_;
+  bool keep_alive_;
   double plant_step_s_;
   double watchdog_limit_s_;  //!< [s] wall clock
   bool ok_ = true;
@@ -231,16 +247,21 @@ class CageNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // rosconsole writes INFO to stdout, block-buffered into a file: the campaign runner reads
+  // the log live for the ready line (a restarted cage_node), so each line goes out whole.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "cage_node");
   ros::NodeHandle nh, pnh("~");
   std::string config_path, calibration_path, backend_name, time_mode, can_interface;
   double plant_step_s = 0.05, stepped_stale_s = 5.0;
+  int bench_port = 0;
   pnh.param<std::string>("config", config_path, PIXELRIG_CAGE_CONFIG);
   pnh.param<std::string>("calibration", calibration_path, PIXELRIG_CAGE_CALIBRATION);
   pnh.param<std::string>("backend", backend_name, "model");
   pnh.param<std::string>("time_mode", time_mode, "realtime");
   pnh.param("plant_step_s", plant_step_s, plant_step_s);
   pnh.param("stepped_stale_target_s", stepped_stale_s, stepped_stale_s);
+  pnh.param("bench_port", bench_port, bench_port);
   CageConfig config;
   std::string error;
   if (!load_cage_config(config_path, config, error)) {
@@ -252,7 +273,11 @@ int main(int argc, char** argv) {
     ROS_FATAL("cage_node: ~time_mode must be realtime or stepped, not '%s'", time_mode.c_str());
     return 1;
   }
+  const bool bench = backend_name == "bench";
+  use_backend_rate(backend_name, config);
   CageRig rig(config);
+  rig.bench_port = bench_port >= 0 && bench_port <= 65535 ? static_cast<std::uint16_t>(bench_port) : 0;
+  rig.bench_stepped = time_mode == "stepped";
   if (!rig.open(backend_name, error)) {
     ROS_FATAL("cage_node: %s", error.c_str());
     return 1;
@@ -268,8 +293,10 @@ int main(int argc, char** argv) {
   ROS_INFO("cage_node: %s backend, %s time, K from %s (residual %.2f nT)", backend_name.c_str(), time_mode.c_str(),
            calibration_path.c_str(), cal.residual_rms_t * 1e9);
   CageNode node(nh, pnh, config, rig, cal.gain_t_per_a, time_mode == "stepped", can_interface, plant_step_s,
-               stepped_stale_s);
+               stepped_stale_s, bench);
   if (!node.ok()) return 1;
+  ROS_INFO("cage_node: ready (%s backend, control at %g Hz, subscribed to /plant/state)", backend_name.c_str(),
+           1.0 / config.loop.controller.period_s);
   if (time_mode == "stepped") {
     ros::spin();
   } else {

@@ -68,3 +68,32 @@ TEST(CageLoop, ANonFiniteTargetIsRefusedAndTheStaleRuleTrips) {
   EXPECT_TRUE(s.loop->status().faults & kFaultStaleTarget);
   EXPECT_FALSE(s.loop->status().outputs_on);
 }
+
+// The keep-alive between plant steps: hold() puts the last command on the supplies again (a
+// supply whose watchdog ramped it down is driven as before) and lets no time pass; with the
+// outputs off (a fault) it keeps them off.
+TEST(CageLoop, HoldSendsTheLastCommandAgainWithoutTimePassing) {
+  test::Scenario s(test::default_config());
+  double t = 0.0;
+  s.loop->start(t);
+  const Eigen::Vector3d target(10e-6, -20e-6, 30e-6);
+  s.run(t, 0.5, [&](double) { return target; });
+  ASSERT_TRUE(s.loop->status().outputs_on);
+  const Eigen::Vector3d command = s.loop->status().command_a;
+  ASSERT_GT(command.cwiseAbs().maxCoeff(), 0.05);
+  const double model_time = s.model.time_s();
+  for (int k = 0; k < 3; ++k) s.model.supply(k).set_current_a(0.0);  // as a tripped watchdog leaves them
+  s.loop->hold(t);
+  EXPECT_EQ(s.model.time_s(), model_time);
+  EXPECT_EQ(s.loop->status().command_a, command);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(s.model.supply(k).current_setpoint_a(), command[k], 1e-4) << "axis " << k;
+    EXPECT_TRUE(s.model.supply(k).output_on());
+  }
+  s.loop->trip(kFaultStaleTarget, "test");
+  s.loop->hold(t);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(s.model.supply(k).current_setpoint_a(), 0.0);
+    EXPECT_FALSE(s.model.supply(k).output_on());
+  }
+}
