@@ -102,7 +102,9 @@ class Node {
         bridge_(plant_),
         garbage_stream_(scenario.seed, "bus_garbage"),
         cage_(p.cage < 0 ? scenario.cage_in_loop : p.cage > 0),
-        state_pub_(nh.advertise<pixelrig_msgs::PlantState>("/plant/state", 100)),
+        // Latched: a cage_node that starts again while the plant waits for its ack is sent
+        // the pending step as it subscribes, and answers it (hil/cage/README.md).
+        state_pub_(nh.advertise<pixelrig_msgs::PlantState>("/plant/state", 100, true)),
         truth_pub_(nh.advertise<pixelrig_msgs::PlantState>("/plant/truth", 100)),
         clock_pub_(nh.advertise<rosgraph_msgs::Clock>("/clock", 100)) {
     epoch_unix_s_ = kUnixAtJ2000 + plant_.propagator().config().orbit.epoch.days_utc * 86400.0;
