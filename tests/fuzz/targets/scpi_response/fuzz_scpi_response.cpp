@@ -5,6 +5,8 @@
 //  2. Each of those lines is also a command line to SimulatedScpiSupply::handle() (the
 //     simulated bench supply's SCPI parser, simulated_instrument.hpp, which the driver's
 //     tests and `backend:=scpi_sim` talk to), and its answer goes back through step 1.
+//  3. Each line is a bench's MEAS:FIELD? reply to parse_field_reply(), and a command line to
+//     CageBench::handle() (cage_bench's bench instrument, bench/cage_bench.hpp).
 // Why: the cage loop takes a parsed read-back as the coil current and as proof that the
 // supply answers (safety's watchdog), so a reply that is not a measurement must not read as
 // one; and the simulated instrument must refuse set-points beyond its limits as a real one.
@@ -16,7 +18,12 @@
 //    allowed), below SCPI's not-a-number value 9.9E37, and returns that number;
 //  - handle(): its answer holds no '\n'; the model's set-points stay within the supply's
 //    limits (0..max_voltage_v, |current| <= max_current_a); the answer to a lone
-//    MEAS:CURR?, CURR? or VOLT? parses as a measurement.
+//    MEAS:CURR?, CURR? or VOLT? parses as a measurement;
+//  - parse_field_reply accepts only three measurements separated by two commas, and leaves
+//    the reading alone when it refuses;
+//  - CageBench::handle(): its answer holds no '\n'; the bench's time never goes back and
+//    moves at most 1 s a line (SIM:ADV's range, plus the one model sub-step it may carry);
+//    its answer to a lone MEAS:FIELD? parses.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cmath>
@@ -27,6 +34,7 @@
 #include <mutex>
 #include <string>
 
+#include "cage_bench.hpp"
 #include "power_supply.hpp"
 #include "scpi_client.hpp"
 #include "simulated_instrument.hpp"
@@ -79,6 +87,41 @@ void check_instrument(SimulatedScpiSupply& instrument, const PowerSupplyModel& m
   check_measurement(answer);
 }
 
+void check_field_reply(const std::string& reply) {
+  double b[3] = {7.0, 7.0, 7.0};
+  const bool accepted = parse_field_reply(reply, b);
+  // The contract, written independently: two commas, three parts, each a measurement.
+  double expected[3] = {7.0, 7.0, 7.0};
+  bool three = false;
+  const std::size_t c1 = reply.find(','), c2 = c1 == std::string::npos ? c1 : reply.find(',', c1 + 1);
+  if (c2 != std::string::npos && reply.find(',', c2 + 1) == std::string::npos) {
+    three = parse_measurement(reply.substr(0, c1), expected[0]) &&
+            parse_measurement(reply.substr(c1 + 1, c2 - c1 - 1), expected[1]) &&
+            parse_measurement(reply.substr(c2 + 1), expected[2]);
+  }
+  if (accepted != three) fail(accepted ? "a field reply accepted that is not three readings" : "three readings refused", reply);
+  for (int k = 0; k < 3; ++k) {
+    if (accepted && b[k] != expected[k]) fail("a field reading is not the reply's number", reply);
+    if (!accepted && b[k] != 7.0) fail("a refused field reply changed the reading", reply);
+  }
+}
+
+void check_bench(CageBench& bench, const std::string& line) {
+  const double before = bench.time_s();
+  const std::string answer = bench.handle(line);
+  if (answer.find('\n') != std::string::npos) fail("a bench answer with a line break", line);
+  const double after = bench.time_s();
+  // The model runs whole sub-steps and carries the rest to the next advance: a line may move
+  // its clock by one sub-step more than SIM:ADV's 1 s (found by this target: ':sim:adv 1' x4).
+  const double most = 1.0 + CageModelParameters{}.substep_s + 1e-9;
+  if (!(after >= before && after - before <= most)) fail("the bench's time went back or jumped", line);
+  if (line == "MEAS:FIELD?") {
+    double b[3];
+    if (!parse_field_reply(answer, b)) fail("the bench's own field answer does not parse", answer);
+  }
+  check_field_reply(answer);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -86,6 +129,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   PowerSupplyModel model(PowerSupplyLimits{}, SquareCoilPair{});
   std::mutex model_mutex;
   SimulatedScpiSupply instrument(model, model_mutex);  // never start()ed: no socket
+  CageBench bench(CageModelParameters{}, SupplyWatchdogSettings{true, 0.5, 2.0}, CageBench::Clock::stepped);
   std::string buffer;
   std::size_t received = 0, taken = 0;
   while (in.remaining_bytes() > 0) {
@@ -101,6 +145,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (taken + buffer.size() != received) fail("the lines taken and the rest do not add up", line);
       check_measurement(line);
       check_instrument(instrument, model, line);
+      check_field_reply(line);
+      check_bench(bench, line);
     }
     if (buffer.find('\n') != std::string::npos) fail("a complete line left in the buffer", buffer);
   }
