@@ -474,7 +474,9 @@ def telecommand_refused(ctx, c):
 def rig_faults_survived(ctx, c):
     """Every rig fault of the scenario (campaign.rig_faults) was injected, its part came back,
     and the loop went on: the plant stepped past the step it was killed in, within
-    max_recover_s of wall time of the kill. The value is the slowest recovery [s of wall
+    max_recover_s of wall time of the kill. With max_safe_s (a cage_node fault, against the
+    bench): every supply cage_node was driving was at zero with its output open, by its own
+    watchdog, within max_safe_s of the kill. The value is the slowest recovery [s of wall
     time]; the runner's record of them is rig_faults.json in the run folder."""
     planned = getattr(ctx.scenario, "rig_faults", None) or []
     if not planned:
@@ -482,18 +484,56 @@ def rig_faults_survived(ctx, c):
     path = ctx.run_path / "rig_faults.json"
     done = json.loads(path.read_text()) if path.exists() else []
     limit = _p(c, "max_recover_s")
-    expected = f"{len(planned)} of {len(planned)}, each <= {limit:g}"
+    safe_limit = _p(c, "max_safe_s", math.nan)
+    expected = f"{len(planned)} of {len(planned)}, each <= {limit:g}" + (
+        f", cage safe <= {safe_limit:g} s" if math.isfinite(safe_limit) else "")
     missing = [f.describe() for f in planned[len(done):]]
     failed = [d for d in done if d.get("recovered_wall_s") is None]
     slowest = max((d["recovered_wall_s"] for d in done if d.get("recovered_wall_s") is not None), default=math.inf)
+
+    def safe_text(d):
+        if d["part"] != "cage_node":
+            return ""
+        if d.get("safe_wall_s") is None:
+            return f", supplies not seen safe ({d.get('safe_why', 'no record')})"
+        return f", {d['supplies_made_safe']} supplies safe in {d['safe_wall_s']:.2f} s"
     figures = "; ".join(f"{d['part']} at t = {d['killed_at_s']:.1f} s (step {d['killed_at_step']}): "
                         + (f"back in {d['recovered_wall_s']:.2f} s" if d.get("recovered_wall_s") is not None
-                           else f"not back ({d.get('why', 'no recovery seen')})") for d in done)
+                           else f"not back ({d.get('why', 'no recovery seen')})") + safe_text(d) for d in done)
     if missing:
         return math.inf, expected, "s", False, f"not injected: {', '.join(missing)}" + (f"; {figures}" if figures else "")
     if failed or not done:
         return math.inf, expected, "s", False, figures or "nothing injected"
-    return slowest, expected, "s", slowest <= limit, figures
+    unsafe = []
+    if math.isfinite(safe_limit):
+        cage = [d for d in done if d["part"] == "cage_node"]
+        if not cage:
+            raise CriterionError(f"criterion '{c['name']}': max_safe_s: the scenario kills no cage_node")
+        unsafe = [d for d in cage if d.get("safe_wall_s") is None or d["safe_wall_s"] > safe_limit]
+    return slowest, expected, "s", slowest <= limit and not unsafe, figures
+
+
+def cage_error_at_most(ctx, c):
+    """The cage's field error |measured - target| (/cage/status, cage.bag) over [from_s,
+    to_s] of the run: its percentile-th percentile (default 100: the largest) is at most
+    max_nt [nT]."""
+    if ctx.cage is None or len(ctx.cage["time_s"]) < 2:
+        raise NothingToJudge("no /cage/status in cage.bag")
+    t = np.asarray(ctx.cage["time_s"], dtype=float)
+    lo, hi = _p(c, "from_s", float(t[0])), _p(c, "to_s", float(t[-1]))
+    m = (t >= lo - 1e-9) & (t <= hi + 1e-9)
+    if m.sum() < 2:
+        raise NothingToJudge(f"fewer than two /cage/status samples in [{lo:g}, {hi:g}] s "
+                             f"(the bag covers [{t[0]:g}, {t[-1]:g}] s)")
+    if hi > t[-1] + 1.0:   # the end of the window the bag never reached cannot fail it
+        raise NothingToJudge(f"the cage's status ends at {t[-1]:g} s, before the window's end {hi:g} s")
+    e = np.linalg.norm(np.vstack([ctx.cage[f"error_{a}_t"][m] for a in "xyz"]), axis=0) * 1e9
+    q = _p(c, "percentile", 100.0)
+    v = float(np.percentile(e, q))
+    mx = _p(c, "max_nt")
+    return v, f"<= {mx:g}", "nT", v <= mx, (f"p{q:g} of |error| over {int(m.sum())} status samples in "
+                                             f"[{lo:g}, {hi:g}] s; largest {e.max():.0f} nT at t = "
+                                             f"{t[m][int(np.argmax(e))]:.1f} s")
 
 
 def telemetry_at_least(ctx, c):
@@ -662,7 +702,8 @@ CHECKS = {f.__name__: f for f in (rate_below, rate_drop, total_at_most, total_at
                                    firing_fraction_vs_averaged, along_track_impulse_vs_averaged, face_share,
                                    mode_reached, no_firing_after_mode, telecommand_refused, telemetry_at_least, event_reported,
                                    plant_counter_at_least, propellant_vs_burn, altitude_band,
-                                   nadir_pointing_error, drag_compensated, dups_energy_vs_equations, rig_faults_survived)}
+                                   nadir_pointing_error, drag_compensated, dups_energy_vs_equations, rig_faults_survived,
+                                   cage_error_at_most)}
 
 
 def judge(ctx, criteria):

@@ -3,7 +3,8 @@ stopped producers first and the downlink last (Rig.stop), each with its own log 
 
   rosmaster (127.0.0.1:port) -> rosbag record (/cage/status, if the cage is in the loop) ->
   bus_log (the bus log) -> ground_link -> ground_recorder (the ground store) -> fsw ->
-  cage_node (if in the loop) -> sim_bridge (writes the truth bag and CSV itself)
+  [cage_bench, cage_calibrate against it: the bench backend] -> cage_node (if in the loop) ->
+  sim_bridge (writes the truth bag and CSV itself)
 
 sim_bridge is the master of time (stepped) and the last to start: it waits for its
 /plant/state subscriber (cage_node) and for fsw's first StepAck. The run ends when
@@ -36,6 +37,8 @@ def programs(build=None):
         "fsw": b / "firmware" / "fsw" / "app" / "fsw",
         "sim_bridge": b / "sim_bridge" / "node" / "sim_bridge",
         "cage_node": b / "hil" / "cage" / "node" / "cage_node",
+        "cage_bench": b / "hil" / "cage" / "node" / "cage_bench",
+        "cage_calibrate": b / "hil" / "cage" / "node" / "cage_calibrate",
         "bus_log": b / "bus" / "bus_log",
         "ground_link": b / "ground" / "ground_link",
         "ground_recorder": b / "ground" / "ground_recorder",
@@ -152,6 +155,7 @@ class Rig:
         self.startup_timeout_s = startup_timeout_s
         self.children = []
         self.sim_bridge = None
+        self.bench = None       # cage_bench's Child (the bench backend): its log has the watchdogs' lines
         self._killed = {}       # name -> Child: killed by kill(), not yet restarted
         self.restarted = []     # the Children restart() started
         # sample_cpu(): CPU seconds by process (pid: a restarted part is a new one), at the
@@ -194,8 +198,10 @@ class Rig:
         return c
 
     def start(self, scenario_path, mission_path, mission, cage, cage_step_s, calibration, flight=None,
-              before_plant=None):
+              before_plant=None, cage_backend="model"):
         """flight: the flight build to fly (flight_build.FlightBuild); None: the host build.
+        cage_backend: model (the cage model inside cage_node) or bench (cage_bench, the lab as a
+        process of its own, calibrated by cage_calibrate before cage_node starts).
         before_plant: called once everything but the plant runs (fsw ready), before the plant,
         the master of time, starts: what must be ready before the first step (the bus monitor,
         the uplink matched)."""
@@ -227,10 +233,13 @@ class Rig:
         subscribers = 0
         if cage:
             subscribers += 1
-            self._start("cage_node", [self.prog["cage_node"], f"_time_mode:={self.clock}", "_backend:=model",
-                                      f"_config:={ROOT / 'config' / 'cage' / 'cage.yaml'}",
-                                      f"_calibration:={calibration}", f"_can_interface:={self.interface}",
-                                      f"_plant_step_s:={cage_step_s}"])
+            config = ROOT / "config" / "cage" / "cage.yaml"
+            backend = ["_backend:=model"]
+            if cage_backend == "bench":
+                backend = ["_backend:=bench", f"_bench_port:={self._start_bench(config, calibration)}"]
+            self._start("cage_node", [self.prog["cage_node"], f"_time_mode:={self.clock}"] + backend + [
+                f"_config:={config}", f"_calibration:={calibration}", f"_can_interface:={self.interface}",
+                f"_plant_step_s:={cage_step_s}"])
         if before_plant:
             before_plant()
         self.sim_bridge = self._start("sim_bridge", [
@@ -239,6 +248,25 @@ class Rig:
             f"_step_timeout_s:={self.step_timeout_s}", f"_startup_timeout_s:={self.startup_timeout_s}",
             f"_wait_for_subscribers:={subscribers}", f"_truth_csv:={run.truth_csv}", f"_truth_bag:={self.bag_path}",
             f"_summary_file:={run.plant_summary}"])
+
+    def _start_bench(self, config, calibration):
+        """cage_bench on four free ports, then cage_calibrate against it (the calibration file
+        every cage_node of the run loads, a restarted one too); returns the bench's first port."""
+        clock = "stepped" if self.clock == "stepped" else "realtime"
+        bench = self._start("cage_bench", [self.prog["cage_bench"], "--config", config, "--clock", clock])
+        wait_log(bench, "cage_bench: ready", 60)
+        self.bench = bench
+        ready = next(line for line in Path(bench.log_path).read_text().splitlines() if "cage_bench: ready" in line)
+        port = int(ready.split("supplies=")[1].split(",")[0])
+        log = self.logs / "cage_calibrate.log"
+        with open(log, "wb") as out:
+            r = subprocess.run([str(self.prog["cage_calibrate"]), "--config", str(config), "--output", str(calibration),
+                                "--backend", "bench", "--bench-port", str(port)], stdout=out, stderr=subprocess.STDOUT,
+                               env=self.env, cwd=self.run.path, timeout=300)
+        if r.returncode != 0:
+            raise RigError(f"cage_calibrate against the bench failed (exit status {r.returncode}); "
+                           f"last lines of {log}:\n{tail(log)}")
+        return port
 
     def kill(self, name):
         """SIGKILL to one part (a watchdog's view of a crash): it gets no chance to close
@@ -250,7 +278,8 @@ class Rig:
         return rc
 
     # What a part says once it is up (in its log).
-    READY_LINES = {"fsw": "fsw: ready", "ground_recorder": "ready part=", "ground_link": "ready can="}
+    READY_LINES = {"fsw": "fsw: ready", "ground_recorder": "ready part=", "ground_link": "ready can=",
+                   "cage_node": "cage_node: ready"}
 
     def restart(self, name, ready_timeout_s=None, wait=True):
         """Starts a killed part again with its own command line; its log is a new file

@@ -13,12 +13,47 @@ rig_faults_survived criterion, shown in the report):
                                 past the step it was killed in (the loop goes on), None if
                                 that never happened
   exit_status                   what the kill returned (-9)
+  supplies_tripped, supplies_made_safe, safe_wall_s   cage_node only (against cage_bench): the
+                                supplies whose I/O watchdog tripped while it was down, those that
+                                then reached zero and opened, and when the last did [s after the
+                                kill]; None, with safe_why, unless every tripped one was made safe
+                                before cage_node was started again
 
 While fsw is down the plant holds its step and sends it again every step_resend_s
-(sim_bridge's README): simulated time does not pass, no step is skipped.
+(sim_bridge's README): simulated time does not pass, no step is skipped. While cage_node is
+down the plant waits for its ack the same way; the new one is sent the pending step as it
+subscribes (/plant/state is latched).
 """
 import json
+import re
 import time
+
+# cage_bench's line for a supply's watchdog (hil/cage/node/cage_bench_main.cpp).
+_BENCH_LINE = re.compile(r"^cage_bench: t=(?P<t>[0-9.]+) supply (?P<axis>[xyz]): (?P<what>.*)$")
+# The parts that hold the plant while they are down: the restart waits for their ready line.
+HOLD_THE_PLANT = ("fsw", "cage_node")
+
+
+def cage_made_safe(bench_log, killed_s, until_s):
+    """What the supplies' watchdogs did between a cage_node kill (killed_s, CLOCK_MONOTONIC)
+    and its restart (until_s), from cage_bench's log text: (tripped axes, axes at zero and
+    open, seconds from the kill to the last of them or None, why None)."""
+    tripped, safe, last = set(), set(), None
+    for line in bench_log.splitlines():
+        m = _BENCH_LINE.match(line.strip())
+        if not m or not killed_s <= float(m["t"]) <= until_s:
+            continue
+        if "watchdog tripped" in m["what"]:
+            tripped.add(m["axis"])
+        if "output open" in m["what"]:
+            safe.add(m["axis"])
+            last = float(m["t"]) - killed_s
+    if not tripped:
+        return [], [], None, "no supply's watchdog tripped while cage_node was down"
+    if tripped - safe:
+        return sorted(tripped), sorted(safe), None, (f"supplies {', '.join(sorted(tripped - safe))} tripped but were "
+                                                     f"not at zero and open before cage_node was started again")
+    return sorted(tripped), sorted(safe), round(last, 3), None
 
 
 class _Active:
@@ -71,8 +106,11 @@ class RigFaults:
         if a.phase == "down":
             if now - a.killed < a.fault.down_s:
                 return
-            # fsw holds the plant while it is down: waiting for it holds nothing else up.
-            a.child = self.rig.restart(a.fault.restart, wait=a.fault.restart == "fsw")
+            # fsw and cage_node hold the plant while they are down: waiting for them holds
+            # nothing else up.
+            if a.fault.restart == "cage_node":
+                self._record_cage_safety(a)
+            a.child = self.rig.restart(a.fault.restart, wait=a.fault.restart in HOLD_THE_PLANT)
             a.phase = "starting"
             self.progress(f"{a.fault.restart} started again ({time.monotonic() - a.killed:.2f} s after the kill)")
         if a.phase == "starting":
@@ -87,6 +125,17 @@ class RigFaults:
                           f"{record['recovered_wall_s']:.2f} s of wall time after the kill")
             self._active.remove(a)
             self._write()
+
+    def _record_cage_safety(self, a):
+        """Just before cage_node starts again: what the bench's supplies did meanwhile."""
+        text = self.rig.bench.log_path.read_text(errors="replace") if self.rig.bench else ""
+        tripped, safe, safe_s, why = cage_made_safe(text, a.killed, time.monotonic())
+        a.record.update(supplies_tripped=tripped, supplies_made_safe=len(safe), safe_wall_s=safe_s)
+        if why:
+            a.record["safe_why"] = why
+        self.progress(f"cage_node down: supplies {', '.join(safe) or 'none'} made safe by their watchdogs"
+                      + (f" {safe_s:.2f} s after the kill" if safe_s is not None else f" ({why})"))
+        self._write()
 
     def finish(self, why):
         """At the end of the flight: a part still down or not recovered says why."""

@@ -63,9 +63,9 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         facts["faults_left_out"] = sc.faults_left_out
     if sc.criteria_left_out:
         facts["criteria_left_out"] = sc.criteria_left_out
-    # While a killed fsw is down and starting again the plant holds its step: its timeout
-    # must cover that (the rig's default is for an fsw that is there).
-    down = [f.down_s for f in sc.rig_faults if f.restart == "fsw"]
+    # While a killed fsw or cage_node is down and starting again the plant holds its step:
+    # its timeout must cover that (the rig's default is for parts that are there).
+    down = [f.down_s for f in sc.rig_faults if f.restart in ("fsw", "cage_node")]
     rig = Rig(run, interface, ros_port, dds_domain, clock=clock, build=build,
               **({"step_timeout_s": 20.0 + max(down) + 60.0} if down else {}))
     rig_faults = None
@@ -105,7 +105,7 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
             commander.check()
 
         rig.start(scenario_path, mission_path, sc.mission, sc.cage, sc.step_s, calibration, flight,
-                  before_plant=monitor_and_uplink)
+                  before_plant=monitor_and_uplink, cage_backend=sc.cage_backend)
         watch = TotalsWatch(run.truth_csv, sc.criteria) if stop_at_decided_failure else None
         phase("start")
         if sc.rig_faults:

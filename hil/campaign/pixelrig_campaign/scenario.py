@@ -8,9 +8,12 @@ Campaign keys (the plant ignores them; the runner strips them from the run's cop
     telecommands: [{at_s, command, argument?, parameter?, value?, forged?, replay?}]   sent through the
                       ground link; replay: true sends again, byte for byte, the frames of the last
                       genuine telecommand of that command and argument before it (a recorded uplink)
-    rig_faults: [{at_s, restart: fsw|ground_recorder|ground_link, down_s}]   the part is killed (SIGKILL)
-                      when the simulated time reaches at_s and started again down_s of wall time later
+    rig_faults: [{at_s, restart: fsw|ground_recorder|ground_link|cage_node, down_s}]   the part is
+                      killed (SIGKILL) when the simulated time reaches at_s and started again down_s
+                      of wall time later; cage_node only against the bench (cage_backend: bench)
     cage_calibration: optional calibration file for cage_node (else cage_node calibrates)
+    cage_backend: model (default: the cage model inside cage_node) | bench (cage_bench, the lab
+                      as a process of its own: supplies over SCPI with their I/O watchdogs)
     short: {duration_s, criteria: {name: {key: value}}}   --short: CI's version of the run
     blocked: why the scenario cannot pass yet (a known defect); it still runs, CI leaves it out
     full_blocked: why its full length cannot pass (the short version can: CI runs that one)
@@ -87,6 +90,7 @@ class CampaignScenario:
     faults_left_out: list = field(default_factory=list)
     criteria_left_out: list = field(default_factory=list)   # a cut run (--duration) cannot judge them: why
     rig_faults: list = field(default_factory=list)          # [RigFault], by at_s
+    cage_backend: str = "model"      # campaign.cage_backend: model | bench
 
     def sequence_of(self, index):
         return sequence_of(self.telecommands, index)
@@ -198,7 +202,8 @@ CRITERION_KEYS = {
     "telecommand_refused": (("command",), ("result", "after_s", "until_s", "max_silence_s")),
     "telemetry_at_least": (("signal", "min"), ()),
     "event_reported": (("event", "min"), ("count", "after_s", "until_s")),
-    "rig_faults_survived": (("max_recover_s",), ()),
+    "rig_faults_survived": (("max_recover_s",), ("max_safe_s",)),
+    "cage_error_at_most": (("max_nt",), ("percentile", "from_s", "to_s")),
     "plant_counter_at_least": (("counter", "min"), ()),
     "propellant_vs_burn": (("rel_tolerance",), ()),
     "altitude_band": (("min_km", "max_km"), ("from_s", "to_s")),
@@ -213,7 +218,7 @@ INPUTS = {"error_frames": "the CAN controllers' error frames (protocol errors, b
 TEXT_KEYS = ("column", "of", "mode", "after_telecommand", "command", "result", "signal", "counter", "unit",
              "description", "event", "count")
 TIME_KEYS = ("by_s", "window_s", "from_s", "to_s", "after_s", "until_s", "within_s", "max_silence_s", "grace_s",
-             "max_recover_s")
+             "max_recover_s", "max_safe_s")
 
 
 def _check_criterion(where, c, telecommands):
@@ -244,6 +249,8 @@ def _check_criterion(where, c, telecommands):
                 raise ScenarioError(f"{here}: {key}: must be text, got {v!r}")
         else:
             _finite(here, key, v, lo=0.0 if key in TIME_KEYS else None)
+    if "percentile" in c:
+        _finite(here, "percentile", c["percentile"], 0.0, 100.0, lo_open=True)
     if "from_s" in c and "to_s" in c and not c["from_s"] < c["to_s"]:
         raise ScenarioError(f"{here}: from_s {c['from_s']:g} s must be before to_s {c['to_s']:g} s")
     if "mode" in c and c["mode"] not in MODE_NAMES.values():
@@ -369,12 +376,14 @@ class RigFault:
         return f"t={self.at_s:g} s: {self.restart} killed, started again {self.down_s:g} s later"
 
 
-# The parts the runner can kill and start again (rig.Rig.restart). cage_node is not yet
-# among them (hil/campaign/README.md, "Rig faults").
-RESTARTABLE = ("fsw", "ground_recorder", "ground_link")
+# The parts the runner can kill and start again (rig.Rig.restart). cage_node only against
+# the bench: with the model backend the supplies and coils live inside cage_node and die
+# with it, so there is nothing left to be made safe or to take over.
+RESTARTABLE = ("fsw", "ground_recorder", "ground_link", "cage_node")
+CAGE_BACKENDS = ("model", "bench")
 
 
-def _rig_faults(where, specs, duration_s, left_out=None):
+def _rig_faults(where, specs, duration_s, left_out=None, cage_backend=None):
     """The checked rig faults; one at or after the end is an error, or, in a run cut short
     (left_out a list), left out and named there."""
     if not isinstance(specs, list):
@@ -387,6 +396,10 @@ def _rig_faults(where, specs, duration_s, left_out=None):
         if f["restart"] not in RESTARTABLE:
             raise ScenarioError(f"{here}: restart: {f['restart']!r} is not a part the rig can restart "
                                 f"({', '.join(RESTARTABLE)})")
+        if f["restart"] == "cage_node" and cage_backend != "bench":
+            raise ScenarioError(f"{here}: restart: cage_node needs the cage in the loop on the bench "
+                                f"(loop.cage: true, campaign.cage_backend: bench): with the model backend "
+                                f"the supplies die with cage_node")
         at_s = _finite(here, "at_s", f["at_s"], 0.0, MAX_DURATION_S, lo_open=True)
         fault = RigFault(at_s, f["restart"], _finite(here, "down_s", f["down_s"], 0.0, 600.0))
         if at_s >= duration_s:
@@ -549,8 +562,25 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
                 raise
             criteria.remove(c)
             criteria_left_out.append(str(e).removeprefix(f"{where}: "))
+    loop = data.get("loop") or {}
+    if not isinstance(loop, dict) or not isinstance(loop.get("cage", False), bool):
+        raise ScenarioError(f"{where}: loop: must be {{cage: true or false}}")
+    cage_backend = campaign.get("cage_backend", "model")
+    if cage_backend not in CAGE_BACKENDS:
+        raise ScenarioError(f"{where}: campaign.cage_backend: must be one of {', '.join(CAGE_BACKENDS)}, "
+                            f"got {cage_backend!r}")
+    if cage_backend == "bench" and not loop.get("cage", False):
+        raise ScenarioError(f"{where}: campaign.cage_backend: bench needs the cage in the loop (loop.cage: true)")
+    for c in criteria:
+        if c["check"] == "cage_error_at_most" and not loop.get("cage", False):
+            raise ScenarioError(f"{where}: criteria '{c['name']}': the cage is not in the loop (loop.cage: false)")
     rig_faults = _rig_faults(where, campaign.get("rig_faults") or [], duration,
-                             left_out if (short or duration_s is not None) else None)
+                             left_out if (short or duration_s is not None) else None,
+                             cage_backend if loop.get("cage", False) else None)
+    for c in criteria:
+        if "max_safe_s" in c and not any(f.restart == "cage_node" for f in rig_faults):
+            raise ScenarioError(f"{where}: criteria '{c['name']}': max_safe_s: this run kills no cage_node "
+                                f"(campaign.rig_faults)")
     if not rig_faults:
         for c in criteria:
             if c["check"] == "rig_faults_survived":
@@ -561,9 +591,6 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
     overrides = data.get("mission_overrides") or {}
     if not isinstance(overrides, dict):
         raise ScenarioError(f"{where}: mission_overrides: must map dotted paths to values")
-    loop = data.get("loop") or {}
-    if not isinstance(loop, dict) or not isinstance(loop.get("cage", False), bool):
-        raise ScenarioError(f"{where}: loop: must be {{cage: true or false}}")
     orbit = data.get("initial_orbit") or {}
     if not isinstance(orbit, dict):
         raise ScenarioError(f"{where}: initial_orbit: must be a mapping")
@@ -576,7 +603,7 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
                             mission_overrides=overrides, description=str(data.get("description", "")).strip(),
                             blocked=blocked, full_blocked=full_blocked, faults_left_out=left_out,
                             criteria_left_out=criteria_left_out,
-                            rig_faults=rig_faults)
+                            rig_faults=rig_faults, cage_backend=cage_backend)
 
 
 def mission_config(scenario):

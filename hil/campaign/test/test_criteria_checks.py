@@ -350,7 +350,48 @@ def test_rig_faults_not_injected_or_too_slow_fail():
     assert not v[3] and v[4].startswith("not injected: t=60 s: fsw killed")
 
 
-CASES = {"rig_faults_survived": rig_faults_cases, "rate_below": rate_below_cases, "rate_drop": rate_drop_cases, "total_at_most": total_at_most_cases,
+def test_a_cage_node_restart_fails_unless_its_supplies_were_made_safe_in_time():
+    import json
+    import tempfile
+    from pathlib import Path
+    from pixelrig_campaign.scenario import RigFault
+    sc = types.SimpleNamespace(telecommands=[], rig_faults=[RigFault(30.0, "cage_node", 3.0)])
+    folder = Path(tempfile.mkdtemp(prefix="rig-faults-"))
+    context = criteria.Context(run(), {}, {}, {}, sc, folder, {})
+    base = {"part": "cage_node", "at_s": 30.0, "killed_at_s": 30.1, "killed_at_step": 301, "down_wall_s": 3.0,
+            "ready_wall_s": 6.0, "recovered_wall_s": 7.5, "supplies_tripped": ["x", "y", "z"]}
+    c = {"name": "x", "max_recover_s": 30.0, "max_safe_s": 2.0}
+    for record, passed in ((dict(base, supplies_made_safe=3, safe_wall_s=1.4), True),
+                           (dict(base, supplies_made_safe=3, safe_wall_s=2.4), False),       # too slow
+                           (dict(base, supplies_made_safe=2, safe_wall_s=None,
+                                 safe_why="supplies z tripped but were not at zero and open"), False)):
+        (folder / "rig_faults.json").write_text(json.dumps([record]))
+        v = criteria.rig_faults_survived(context, c)
+        assert v[3] is passed, (record, v)
+    assert "not at zero and open" in v[4]
+    # Without max_safe_s the same record passes on its recovery alone.
+    assert criteria.rig_faults_survived(context, {"name": "x", "max_recover_s": 30.0})[3]
+
+
+def cage_error_cases():
+    t = np.arange(0.0, 90.0, 0.1)
+    err = np.where((t > 30.0) & (t < 33.0), 40e-6, 100e-9)       # 100 nT, 40 uT while it restarts
+    cage = {"time_s": t, "error_x_t": err, "error_y_t": 0.5 * err, "error_z_t": np.zeros_like(t)}
+    c = {"max_nt": 500.0, "from_s": 35.0, "to_s": 89.0}
+    return {PASS: (criteria.Context(run(), {}, {}, {}, None, ".", {}, cage=cage), c),
+            FAIL: (criteria.Context(run(), {}, {}, {}, None, ".", {}, cage=cage), dict(c, from_s=5.0)),
+            NOTHING: (criteria.Context(run(), {}, {}, {}, None, ".", {}, cage=None), c)}
+
+
+def test_cage_error_reads_a_percentile_and_the_window_the_bag_covers():
+    context, c = cage_error_cases()[PASS]
+    v = criteria.cage_error_at_most(context, dict(c, name="x", from_s=5.0, to_s=89.0, percentile=90.0))
+    assert v[3] and v[0] == pytest.approx(100 * math.sqrt(1.25))      # 3 s of 84 is above p90
+    with pytest.raises(criteria.NothingToJudge, match="ends at 89.9 s, before the window's end 200 s"):
+        criteria.cage_error_at_most(context, dict(c, name="x", to_s=200.0))
+
+
+CASES = {"rig_faults_survived": rig_faults_cases, "cage_error_at_most": cage_error_cases, "rate_below": rate_below_cases, "rate_drop": rate_drop_cases, "total_at_most": total_at_most_cases,
          "total_at_least": total_at_least_cases, "truth_min_at_most": truth_min_at_most_cases,
          "fraction_at_most": fraction_at_most_cases, "firing_fraction_vs_averaged": firing_fraction_vs_averaged_cases,
          "along_track_impulse_vs_averaged": along_track_impulse_vs_averaged_cases, "face_share": face_share_cases,

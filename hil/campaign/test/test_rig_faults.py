@@ -99,3 +99,51 @@ def test_the_plant_runs_on_while_the_recorder_starts_and_another_part_can_fail_m
     mon.step = 1101
     f.poll()
     assert f.records[1]["recovered_wall_s"] == pytest.approx(1.5)
+
+
+# --- cage_node against the bench: its supplies made safe while it is down ---------------------
+
+BENCH_LOG = """cage_bench: ready supplies=40000,40001,40002 bench=40003 clock=stepped watchdog=0.5s,2A/s
+cage_bench: t=99.000000 supply x: watchdog tripped: no command for 0.500000 s; ramping 0.2 A to zero
+cage_bench: t=100.540000 supply x: watchdog tripped: no command for 0.500000 s; ramping 0.610000 A to zero
+cage_bench: t=100.541000 supply y: watchdog tripped: no command for 0.500000 s; ramping 0.100000 A to zero
+cage_bench: t=100.560000 supply y: watchdog: at zero, output open
+cage_bench: t=100.860000 supply x: watchdog: at zero, output open
+"""
+
+
+def test_the_bench_log_says_when_every_supply_cage_node_drove_was_made_safe():
+    tripped, safe, safe_s, why = rig_faults.cage_made_safe(BENCH_LOG, killed_s=100.0, until_s=103.0)
+    assert (tripped, safe, why) == (["x", "y"], ["x", "y"], None)
+    assert safe_s == pytest.approx(0.86)          # the last one (x), after the kill; 99.0 is before it
+
+
+def test_a_supply_still_ramping_when_cage_node_came_back_is_not_safe():
+    tripped, safe, safe_s, why = rig_faults.cage_made_safe(BENCH_LOG, killed_s=100.0, until_s=100.7)
+    assert (tripped, safe, safe_s) == (["x", "y"], ["y"], None)
+    assert "supplies x tripped but were not at zero and open" in why
+
+
+def test_no_trip_at_all_is_no_safety():
+    assert rig_faults.cage_made_safe(BENCH_LOG, killed_s=101.0, until_s=110.0)[2:] == (
+        None, "no supply's watchdog tripped while cage_node was down")
+
+
+class FakeBenchRig(FakeRig):
+    def __init__(self, log_path):
+        super().__init__()
+        self.bench = type("Child", (), {"log_path": log_path})()
+
+
+def test_a_cage_node_restart_waits_for_it_and_records_the_supplies_before_it_starts(clock, tmp_path):
+    log = tmp_path / "cage_bench.log"
+    log.write_text(BENCH_LOG)
+    rig, mon = FakeBenchRig(log), FakeMonitor()
+    f = rig_faults.RigFaults([RigFault(30.0, "cage_node", 3.0)], rig, mon, tmp_path / "rig_faults.json")
+    mon.sim_time_s, mon.step = 30.0, 300
+    f.poll()
+    clock[0] += 3.0
+    f.poll()
+    assert rig.calls == [("kill", "cage_node"), ("restart", "cage_node")] and rig.up, "cage_node holds the plant"
+    (r,) = json.loads((tmp_path / "rig_faults.json").read_text())
+    assert (r["supplies_tripped"], r["supplies_made_safe"], r["safe_wall_s"]) == (["x", "y"], 2, pytest.approx(0.86))

@@ -224,6 +224,33 @@ def test_a_rig_fault_the_rig_cannot_inject_is_refused(tmp_path, fault, match):
     refused(tmp_path, lambda d: d["campaign"].__setitem__("rig_faults", [fault]), match)
 
 
+@pytest.mark.parametrize("change, match", [
+    (lambda d: d["campaign"].__setitem__("rig_faults", [{"at_s": 50.0, "restart": "cage_node", "down_s": 1.0}]),
+     r"restart: cage_node needs the cage in the loop on the bench"),
+    (lambda d: d["campaign"].__setitem__("cage_backend", "lab"), r"campaign.cage_backend: must be one of model, bench"),
+    (lambda d: d["campaign"].__setitem__("cage_backend", "bench"), r"cage_backend: bench needs the cage in the loop"),
+    (lambda d: d["criteria"].append({"name": "c", "check": "cage_error_at_most", "max_nt": 500.0}),
+     r"criteria 'c': the cage is not in the loop"),
+])
+def test_a_cage_fault_or_criterion_without_the_cage_it_needs_is_refused(tmp_path, change, match):
+    refused(tmp_path, change, match)
+
+
+@pytest.mark.parametrize("change, match", [
+    (lambda d: criterion(d, "field_tracked_before_the_restart").__setitem__("percentile", 0.0),
+     r"percentile: must be a finite number in \(0, 100\]"),
+    (lambda d: criterion(d, "field_tracked_before_the_restart").__setitem__("percentile", 101.0),
+     r"percentile: must be a finite number in \(0, 100\]"),
+    (lambda d: d["campaign"].__setitem__("rig_faults", [{"at_s": 50.0, "restart": "fsw", "down_s": 1.0}]),
+     r"max_safe_s: this run kills no cage_node"),
+    (lambda d: d["loop"].__setitem__("cage", False), r"cage_backend: bench needs the cage in the loop"),
+])
+def test_the_cage_restart_scenario_refuses_what_it_cannot_judge(tmp_path, change, match):
+    path = write(tmp_path, change, base="pogsat_cage_restart")
+    with pytest.raises(scenario.ScenarioError, match=match):
+        scenario.load(path)
+
+
 def test_a_criterion_needs_an_input_the_runner_knows(tmp_path):
     refused(tmp_path, lambda d: d["criteria"][0].__setitem__("needs_input", "telepathy"),
             r"needs_input: 'telepathy' is not one of error_frames")
