@@ -221,7 +221,7 @@ def test_fuzz_refuses_wrong_options(work, words, says):
     assert len(one_line(r)) == 1 and says in r.stderr, r.stderr
 
 
-CAGE = [
+CAGE_CALIBRATE_INPUTS = [
     (["--config", "missing.yaml"], "missing.yaml: no such file"),
     (["--config", "folder"], "folder: is a directory"),
     (["--config", "empty.log"], "empty.log"),
@@ -230,13 +230,36 @@ CAGE = [
     (["--output", "folder"], "--output folder: is a directory"),
     (["--bogus"], "--bogus: unknown option"),
     (["--config"], "--config: needs a value"),
+    (["--backend", "bench"], "--bench-port : cage_bench's first port"),
+    (["--backend", "bench", "--bench-port", "65533"], "--bench-port 65533: cage_bench's first port"),
+    (["--backend", "bench", "--bench-port", "12x"], "--bench-port 12x: cage_bench's first port"),
+    (["--bench-port", "5025"], "--bench-port: only with --backend bench"),
 ]
 
 
-@pytest.mark.parametrize("words, says", CAGE, ids=[" ".join(w) for w, _ in CAGE])
-def test_cage_calibrate_refuses_bad_input(work, words, says):
-    assert CAGE_CALIBRATE.exists(), f"{CAGE_CALIBRATE} is not built (./pixelrig build dev)"
-    r = run([str(CAGE_CALIBRATE), *words], work)
+CAGE_BENCH_INPUTS = [
+    (["--config", "missing.yaml"], "missing.yaml: no such file"),
+    (["--config", "folder"], "folder: is a directory"),
+    (["--config", "garbage.bin"], "garbage.bin"),
+    (["--port", "65533"], "--port 65533: not a port for four consecutive ones"),
+    (["--port", "-1"], "--port -1: not a port"),
+    (["--port", "abc"], "--port abc: not a port"),
+    (["--clock", "wall"], "--clock wall: stepped or realtime"),
+    (["--bogus"], "--bogus: unknown option"),
+    (["--port"], "--port: needs a value"),
+]
+
+
+CAGE_PROGRAMS = [("cage_calibrate", w, s) for w, s in CAGE_CALIBRATE_INPUTS] + [
+    ("cage_bench", w, s) for w, s in CAGE_BENCH_INPUTS]
+
+
+@pytest.mark.parametrize("program, words, says", CAGE_PROGRAMS,
+                         ids=[f"{p} {' '.join(w)}" for p, w, _ in CAGE_PROGRAMS])
+def test_the_cage_programs_refuse_bad_input(work, program, words, says):
+    exe = CAGE_CALIBRATE.with_name(program)
+    assert exe.exists(), f"{exe} is not built (./pixelrig build dev)"
+    r = run([str(exe), *words], work)
     lines = one_line(r)
     assert r.returncode == 2, f"exit {r.returncode}: {r.stderr}"
     assert len(lines) == 1 and says in lines[0], r.stderr
