@@ -8,6 +8,7 @@ set(PIXELRIG_ALGORITHM_MODULES
   quadrant_selector
   hall_gating
   pixel_scheduler
+  dups_propellant
   hexsat_attitude
   bdot
   free_molecular_drag
