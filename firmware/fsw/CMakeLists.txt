@@ -17,6 +17,7 @@ set(PIXELRIG_FSW_MODULES
   detumble
   vat_deorbit
   hall_manoeuvre
+  propellant_account
   dups_pointing
   configuration
   app
