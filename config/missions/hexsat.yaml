@@ -232,6 +232,13 @@ fsw:
     # of it the avionics'); BatteryStatus at 1 Hz (config/fsw/fsw.yaml inputs.max_age_s).
     battery_share_w: 90.0                 # *assumed*: the night's drag and attitude (~65 W at s = 0.8 m) and the owed impulse's repayment
     battery_reserve_pct: 30.0             # *assumed*: below, the store is kept for the avionics
+  propellant:
+    # fsw's propellant account (fsw/propellant_account): its book of each pixel, from its
+    # own firing commands, is held against the DupsStatus reports; the endurance it
+    # downlinks is the along-track impulse left over the orbit's mean drag.
+    mismatch_pct: 1.0                     # *assumed*: % of a pixel beyond the report's 0.1 % quantum and the last 3 cycles' commands
+    exhausted_below_n_s: 0.01             # *assumed*: levelled along-track impulse that counts as none (about 1 pixel in 80 of a side)
+    drag_average_s: 5400.0                # *assumed*: about an orbit (edge-on and tracking drag differ tenfold)
   ground_tracking:
     # Active ground tracking (docs/physics.md section 2): the AGT reference while the nearest
     # target is within the tracking window (hexsat_attitude.tracking_half_window_deg) plus

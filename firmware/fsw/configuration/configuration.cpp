@@ -268,6 +268,11 @@ void load_dups(const std::string& file, const YAML::Node& mission, const YAML::N
   d->power.battery_share_w = r.number(pw, "fsw.power", "battery_share_w", 0.0, 1600.0);
   d->power.battery_reserve_pct = r.number(pw, "fsw.power", "battery_reserve_pct", 0.0, 100.0);
 
+  const YAML::Node prop = r.node(fsw, "fsw", "propellant");
+  d->propellant.mismatch_pct = r.number(prop, "fsw.propellant", "mismatch_pct", 0.0, 100.0);
+  d->propellant.exhausted_below_n_s = r.number(prop, "fsw.propellant", "exhausted_below_n_s", 0.0, 100.0);
+  d->propellant.drag_average_s = r.number(prop, "fsw.propellant", "drag_average_s", 1.0, 1e6);
+
   const YAML::Node gt = r.node(fsw, "fsw", "ground_tracking");
   d->agt_margin_rad = kDeg * r.number(gt, "fsw.ground_tracking", "margin_deg", 0.0, 30.0);
   d->max_cross_track_rad = kDeg * r.number(gt, "fsw.ground_tracking", "max_cross_track_deg", 0.0, 90.0);

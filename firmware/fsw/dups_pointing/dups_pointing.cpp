@@ -37,6 +37,10 @@ DupsPointingController::DupsPointingController(const DupsPointingConfig& config,
       hexsat_attitude::ControllerStatus::kOk) {
     throw std::runtime_error("dups_pointing: the attitude controller refuses its configuration");
   }
+  if (!account_.init(config_.propellant, config_.scheduler.spacecraft.pixel_mass_kg,
+                     config_.scheduler.spacecraft.mass_flow_per_power_kg_s_w)) {
+    throw std::runtime_error("dups_pointing: the propellant account refuses its configuration");
+  }
   fuel_full_kg_ = static_cast<double>(scheduler_.table().size()) * config_.scheduler.spacecraft.pixel_mass_kg;
 }
 
@@ -141,6 +145,10 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
   drag_n_ = parameters_.value(p_drag_scale_) *
             free_molecular_drag::hexagonal_plate_drag_n(v_rel_b, rho, flow, sc.side_length_m, sc.thickness_m).norm();
   if (mutants::active(Mutant::kNoDragComp)) drag_n_ = 0.0;
+  account_.average_drag(drag_n_, ctx.period_s);
+  v_hat_b_ = v_hat_b;
+  const double r_m = orbit_.position_eci_m().norm();
+  orbit_period_s_ = 2.0 * 3.14159265358979323846 * std::sqrt(r_m * r_m * r_m / config_.attitude.orbit.earth_mu_m3_s2);
   const double demand_n = std::max(0.0, std::min(drag_n_ + owed_n_s_ / dc.catch_up_time_s, dc.max_demand_ratio * drag_n_));
   force_n_ = demand_n * v_hat_b;
 
@@ -160,6 +168,8 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
   demand.power_available_w = power_available_w_;
   demand.cycle_s = ctx.period_s;
   const pixel_scheduler::Schedule& plan = scheduler_.schedule(demand);
+  account_.record_cycle(plan.firings.data(), plan.count);
+  recorded_ = true;
   const pixel_scheduler::ScheduleStatus& st = plan.status;
   if (!st.demand_met && !shortfall_) {
     const std::int32_t bits = (st.infeasible_in_plane ? 1 : 0) | (st.infeasible_out_of_plane ? 2 : 0) |
@@ -194,8 +204,13 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
       scheduler_.set_pixel_health(r.pixel, pixel_scheduler::PixelHealth::kFailed);
       events_.emit(EventId::kPixelFailed, r.pixel);
     }
-    scheduler_.set_pixel_fuel_kg(r.pixel, r.fuel_pct / 100.0 * config_.scheduler.spacecraft.pixel_mass_kg);
+    const double reported_kg = r.fuel_pct / 100.0 * config_.scheduler.spacecraft.pixel_mass_kg;
+    const Reconciliation rec = account_.reconcile(r.pixel, scheduler_.table().pixel(r.pixel).fuel_kg, reported_kg);
+    if (rec.mismatch) modes_.set_fault(Fault::kPropellant);
+    if (rec.first_for_pixel) events_.emit(EventId::kPropellantMismatch, r.pixel);
+    scheduler_.set_pixel_fuel_kg(r.pixel, reported_kg);
   }
+  recorded_ = false;
   const CycleTime when = cycle_time(ctx);
   navigate(ctx, when);
   last_firings_ = 0;
@@ -203,13 +218,17 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
   const Mode mode = modes_.mode();
   if (mode != Mode::kNadirPointing && mode != Mode::kGroundTracking) {
     owed_n_s_ = 0.0;
-    return;
-  }
-  if (!attitude_.valid() || !orbit_.valid()) {
+  } else if (!attitude_.valid() || !orbit_.valid()) {
     modes_.force(Mode::kSafe, ModeReason::kAttitudeLost);
-    return;
+  } else {
+    point(ctx, when);
   }
-  point(ctx, when);
+  // A cycle that fired nothing still moves the account's lead window on.
+  if (!recorded_) account_.record_cycle(nullptr, 0);
+}
+
+PropellantSummary DupsPointingController::propellant_summary() const noexcept {
+  return account_.summary(scheduler_.table(), v_hat_b_, orbit_period_s_);
 }
 
 PropulsionTelemetry DupsPointingController::propulsion() const noexcept {

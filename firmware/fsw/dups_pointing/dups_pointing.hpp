@@ -38,7 +38,10 @@
 // No attitude (never determined, or no fix for max_unaided_s) or no orbit in a pointing
 // mode: safe (kAttitudeLost). Entering a pointing mode needs both (ModeListener).
 // DupsStatus reports: a failed pixel is never fired again (PixelFailed event); reported
-// fuel replaces the scheduler's estimate.
+// fuel replaces the scheduler's estimate, after the propellant account has held it against
+// fsw's own book (propellant_account.hpp): beyond the bound, event PropellantMismatch (the
+// first per pixel) and the fault bit kPropellant. The account also averages the drag
+// estimate and sums the propellant and along-track impulse per side (propellant()).
 // No heap, no exceptions after construction (the scheduler and pixel table, ~400 kB, live
 // in this object: construct it on the heap at start-up).
 #pragma once
@@ -54,6 +57,7 @@
 #include "navigation.hpp"
 #include "parameters.hpp"
 #include "pixel_scheduler.hpp"
+#include "propellant_account.hpp"
 #include "telemetry.hpp"
 
 namespace pixelrig::fsw {
@@ -89,6 +93,7 @@ struct DupsPointingConfig {
   double tt_minus_utc_s;            //!< [s]
   OnboardDragConfig drag;
   OnboardPowerConfig power;
+  PropellantAccountConfig propellant;
   double agt_margin_rad;            //!< [rad] AGT reference this far beyond the window
   double max_cross_track_rad;       //!< [rad] a target further off the ground track is not on this pass
   static constexpr std::size_t kMaxTargets = 16;
@@ -119,6 +124,10 @@ class DupsPointingController final : public Component, public ModeListener {
   bool tracking_target() const noexcept { return tracking_; }
   std::size_t firings_last_cycle() const noexcept { return last_firings_; }
   const pixel_scheduler::PixelScheduler& scheduler() const noexcept { return scheduler_; }
+  const PropellantAccount& account() const noexcept { return account_; }
+  //! The account's summary at the estimated flight direction (no direction before the first
+  //! pointing cycle). O(pixels): for housekeeping, not every cycle.
+  PropellantSummary propellant_summary() const noexcept;
 
  private:
   //! The cycle's clock in the frames both steps need, computed once per cycle.
@@ -145,6 +154,10 @@ class DupsPointingController final : public Component, public ModeListener {
   navigation::AttitudeEstimator attitude_;
   hexsat_attitude::AttitudeController controller_;
   pixel_scheduler::PixelScheduler scheduler_;
+  PropellantAccount account_;
+  Eigen::Vector3d v_hat_b_ = Eigen::Vector3d::Zero();  //!< air-relative flight direction, body
+  double orbit_period_s_ = 0.0;                         //!< [s] of the estimated orbit
+  bool recorded_ = false;                               //!< this cycle's firings are in the account
   bool have_time_ = false;
   double last_time_s_ = 0.0;
   double fuel_full_kg_ = 0.0;

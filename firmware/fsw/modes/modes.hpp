@@ -85,7 +85,7 @@ enum class Fault : std::uint8_t {
   kInputOverflow = 1u << 3, //!< more frames than the per-cycle budget
   kThruster = 1u << 4,      //!< a thruster reports a fault
   kBus = 1u << 5,           //!< CAN controller errors or frames not sent
-  kPropellant = 1u << 6,    //!< propellant exhausted
+  kPropellant = 1u << 6,    //!< propellant exhausted, or a report disagrees with fsw's book
   kReplayState = 1u << 7,   //!< telecommand sequence state lost
 };
 

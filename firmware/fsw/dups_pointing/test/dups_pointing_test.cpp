@@ -216,6 +216,59 @@ TEST(DupsPointing, FailedPixelIsNeverFiredAgain) {
   EXPECT_TRUE(r.saw_event(fsw::EventId::kPixelFailed));
 }
 
+TEST(DupsPointing, AReportOffTheBookIsAMismatchOncePerPixelAndTheReportWins) {
+  Rig r;
+  for (int k = 0; k < 15; ++k) r.cycle();
+  r.modes.request(fsw::Mode::kNadirPointing, fsw::ModeReason::kTelecommand);
+  r.modes.arm();
+  r.modes.fire_enable();
+  std::set<int> fired;
+  for (int k = 0; k < 5; ++k) {
+    for (const auto& f : r.cycle()) fired.insert(static_cast<int>(f.pixel));
+  }
+  ASSERT_FALSE(fired.empty());
+  const auto report = [&](int pixel, double fuel_pct) {
+    msgs::DupsStatus s;
+    s.pixel = pixel;
+    s.fuel_pct = fuel_pct;
+    s.health = 0;
+    s.counter = static_cast<double>(r.step % 256);
+    r.pending.push_back(pixelrig::fsw::testing::frame_of(s));
+  };
+  const double pixel_kg = r.config.dups->scheduler.spacecraft.pixel_mass_kg;
+  const int quiet = *fired.begin();
+  // A pixel never fired, reported as the book has it (full, to the report's 0.1 %): agreed.
+  int never = 0;
+  while (fired.count(never)) ++never;
+  report(never, 100.0);
+  // A fired pixel reported as the book has it, rounded to the report's quantum: agreed.
+  report(quiet, std::round(1000.0 * r.dups->scheduler().table().pixel(quiet).fuel_kg / pixel_kg) / 10.0);
+  r.saw_event(fsw::EventId::kPropellantMismatch);
+  r.cycle();
+  EXPECT_FALSE(r.saw_event(fsw::EventId::kPropellantMismatch));
+  EXPECT_EQ(r.modes.faults() & static_cast<std::uint8_t>(fsw::Fault::kPropellant), 0);
+  EXPECT_EQ(r.dups->account().mismatches(), 0u);
+  // The plant says a pixel fsw never fired is half spent: a mismatch, the fault bit, and
+  // the report is taken.
+  report(never, 50.0);
+  r.cycle();
+  EXPECT_TRUE(r.saw_event(fsw::EventId::kPropellantMismatch));
+  EXPECT_NE(r.modes.faults() & static_cast<std::uint8_t>(fsw::Fault::kPropellant), 0);
+  EXPECT_NEAR(r.dups->scheduler().table().pixel(never).fuel_kg, 0.5 * pixel_kg, 1e-15);
+  EXPECT_EQ(r.dups->account().mismatches(), 1u);
+  // The same pixel off the book again: counted, but no second event.
+  report(never, 10.0);
+  r.cycle();
+  EXPECT_FALSE(r.saw_event(fsw::EventId::kPropellantMismatch));
+  EXPECT_EQ(r.dups->account().mismatches(), 2u);
+  // The summary sees the report: the side of that pixel holds less than a full side.
+  const fsw::PropellantSummary sum = r.dups->propellant_summary();
+  const std::size_t side = r.dups->scheduler().table().pixel(never).line / 2;
+  EXPECT_LT(sum.budget.sides[side].impulse_n_s, sum.budget.sides[(side + 3) % 6].impulse_n_s + 1e-12);
+  EXPECT_GT(sum.drag_average_n, 0.0);
+  EXPECT_GT(sum.endurance_s, 0.0);
+}
+
 TEST(DupsPointing, GroundTrackingUsesTheAgtReferenceNearATarget) {
   // A target 1 deg ahead on the ground track (north of the sub-satellite point at lon 0).
   Rig r(1.0);
