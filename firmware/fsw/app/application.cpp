@@ -213,6 +213,35 @@ PowerTelemetry Application::power_telemetry() const noexcept {
   return t;
 }
 
+DupsTelemetry Application::dups_telemetry() const noexcept {
+  DupsTelemetry t{};
+  if (!dups_) return t;
+  const PropellantSummary p = dups_->propellant_summary();
+  const pixel_scheduler::SpacecraftConfig& sc = dups_->scheduler().config().spacecraft;
+  const double side_full_kg =
+      2.0 * static_cast<double>(pixel_scheduler::edge_pixels_per_half_side(sc.side_length_m, sc.pixel_radius_m)) *
+      sc.pixel_mass_kg;
+  const double faces_full_kg =
+      static_cast<double>(pixel_scheduler::kFacesheetLines *
+                          pixel_scheduler::facesheet_pixels_per_line(sc.side_length_m, sc.pixel_radius_m)) *
+      sc.pixel_mass_kg;
+  double edge_kg = 0.0;
+  t.present = true;
+  t.along_track_n_s = p.along_track_n_s;
+  t.levelled_n_s = p.levelled_n_s;
+  t.endurance_orbits = p.endurance_orbits;
+  t.best_turn_steps = p.turn.steps;
+  t.aft_side = static_cast<std::uint8_t>(p.aft_side);
+  t.mismatches = dups_->account().mismatches();
+  t.exhausted = p.exhausted;
+  for (std::size_t k = 0; k < t.side_pct.size(); ++k) {
+    t.side_pct[k] = 100.0 * p.budget.sides[k].propellant_kg / side_full_kg;
+    edge_kg += p.budget.sides[k].propellant_kg;
+  }
+  t.facesheet_pct = faces_full_kg > 0.0 ? 100.0 * (p.budget.propellant_kg - edge_kg) / faces_full_kg : 0.0;
+  return t;
+}
+
 std::uint64_t Application::overruns() const noexcept { return executive_.counters().overruns - overrun_offset_; }
 
 bool Application::cycle_trusted() const noexcept {

@@ -74,6 +74,7 @@ class Application final : public HousekeepingSource, public TelecommandHandler, 
   CounterTelemetry counter_telemetry() const noexcept override;
   PropulsionTelemetry propulsion_telemetry() const noexcept override;
   PowerTelemetry power_telemetry() const noexcept override;
+  DupsTelemetry dups_telemetry() const noexcept override;
   std::uint64_t overruns() const noexcept override;
   // TelecommandHandler
   TcResult execute(const Telecommand& tc) noexcept override;

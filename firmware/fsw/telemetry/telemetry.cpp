@@ -64,9 +64,11 @@ void Housekeeping::run(const CycleContext& ctx) noexcept {
 
   const PowerTelemetry pw = source_.power_telemetry();
   if (!pw.present) return;
+  // Rounded to the field's step, then clamped again: hi / step * step can land an ulp above
+  // hi (6.5535 / 0.0001 * 0.0001 does), which the frame's range check refuses.
   auto clamped = [](double v, double lo, double hi, double step) {
     if (!std::isfinite(v)) return lo;
-    return std::round(std::min(std::max(v, lo), hi) / step) * step;
+    return std::min(std::max(std::round(std::min(std::max(v, lo), hi) / step) * step, lo), hi);
   };
   msgs::HkPower w;
   w.array_power_w = clamped(pw.array_power_w, 0.0, 1300.0, 1.0);
@@ -75,6 +77,36 @@ void Housekeeping::run(const CycleContext& ctx) noexcept {
   w.propulsion_power_w = clamped(pw.propulsion_power_w, 0.0, 4000.0, 1.0);
   w.owed_impulse_n_s = clamped(pw.owed_impulse_n_s, 0.0, 65.535, 0.001);
   send(w);
+
+  const DupsTelemetry dt = source_.dups_telemetry();
+  if (!dt.present) return;
+  bool saturated = false;
+  // Clamped to [lo, hi] on step; saturated notes a value beyond the range (inf included).
+  auto field = [&saturated, &clamped](double v, double lo, double hi, double step) {
+    if (!(v >= lo && v <= hi)) saturated = true;
+    return clamped(v, lo, hi, step);
+  };
+  msgs::HkDups d;
+  d.along_track_n_s = field(dt.along_track_n_s, 0.0, 6.5535, 0.0001);
+  d.levelled_n_s = field(dt.levelled_n_s, 0.0, 6.5535, 0.0001);
+  // No drag estimate yet is an unbounded endurance: the top of the range, and saturated
+  // (clamped() would send a non-finite value as 0, the opposite of the truth).
+  const bool unbounded = std::isinf(dt.endurance_orbits) && dt.endurance_orbits > 0.0;
+  if (unbounded) saturated = true;
+  d.endurance_orbits = unbounded ? 81.9 : field(dt.endurance_orbits, 0.0, 81.9, 0.02);
+  d.best_turn_steps = std::min(std::max(dt.best_turn_steps, -2), 3);
+  d.aft_side = std::min<std::uint8_t>(dt.aft_side, 5);
+  d.mismatches = saturate(dt.mismatches, 255);
+  d.exhausted = dt.exhausted ? 1.0 : 0.0;
+  d.saturated = saturated ? 1.0 : 0.0;
+  send(d);
+
+  msgs::HkDupsSides sides;
+  double* side_fields[6] = {&sides.side0_pct, &sides.side1_pct, &sides.side2_pct,
+                            &sides.side3_pct, &sides.side4_pct, &sides.side5_pct};
+  for (std::size_t k = 0; k < 6; ++k) *side_fields[k] = clamped(dt.side_pct[k], 0.0, 100.0, 0.5);
+  sides.facesheet_pct = clamped(dt.facesheet_pct, 0.0, 100.0, 0.5);
+  send(sides);
 }
 
 void BuildInfoSender::run(const CycleContext&) noexcept {

@@ -1,7 +1,9 @@
 // telemetry: fsw's housekeeping and event frames (msgs/pixelrig.dbc, band 0x280-0x3FF).
 //
 //   Housekeeping (rate group "housekeeping", 1 Hz): HkMode, HkCounters, HkCycle,
-//   HkPropulsion, and HkPower where the mission reports power (HexSat), built from what a
+//   HkPropulsion, and HkPower, HkDups and HkDupsSides where the mission reports power and
+//   flies the DuPS (HexSat; each field clamped to its range, and HkDups.saturated says when
+//   one was), built from what a
 //   HousekeepingSource reports (the application gathers
 //   it from the modules) and from the executive's cycle statistics:
 //     HkCycle.cycle_median_us / cycle_max_us  over the cycles since the last HkCycle,
@@ -17,6 +19,7 @@
 // Both components append frames to the executive's output list; nothing here blocks.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "events.hpp"
@@ -60,6 +63,20 @@ struct PowerTelemetry {
   double owed_impulse_n_s;    //!< [N s] drag impulse owed (HexSat), >= 0
 };
 
+//! The DuPS's propellant account (HexSat; propellant_account.hpp) for HkDups and HkDupsSides.
+struct DupsTelemetry {
+  bool present;                    //!< the mission flies the DuPS; false: neither frame
+  double along_track_n_s;          //!< [N s] at the current attitude
+  double levelled_n_s;             //!< [N s] every side spent while aft
+  double endurance_orbits;         //!< [orbits] levelled over the mean drag (+inf: no drag yet)
+  int best_turn_steps;             //!< -2 .. 3
+  std::uint8_t aft_side;           //!< 0 .. 5
+  std::uint32_t mismatches;        //!< reports off the book
+  bool exhausted;
+  std::array<double, 6> side_pct;  //!< [%] of a full side
+  double facesheet_pct;            //!< [%] of the full facesheets
+};
+
 struct BuildInfoTelemetry {
   std::uint32_t version_major;    //!< project version numbers of the build's version string
   std::uint32_t version_minor;
@@ -78,6 +95,7 @@ class HousekeepingSource {
   virtual CounterTelemetry counter_telemetry() const noexcept = 0;
   virtual PropulsionTelemetry propulsion_telemetry() const noexcept = 0;
   virtual PowerTelemetry power_telemetry() const noexcept = 0;
+  virtual DupsTelemetry dups_telemetry() const noexcept = 0;
   //! Overruns since boot or the last counter reset.
   virtual std::uint64_t overruns() const noexcept = 0;
 };

@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <set>
 #include <string>
 #include <vector>
@@ -93,6 +96,20 @@ struct Source final : fsw::HousekeepingSource {
   fsw::PowerTelemetry power_telemetry() const noexcept override {
     return {power, 312.4, 55.55, true, 90.2, 80.0};
   }
+  fsw::DupsTelemetry dups_telemetry() const noexcept override {
+    fsw::DupsTelemetry d{};
+    d.present = power;
+    d.along_track_n_s = 1.33333;
+    d.levelled_n_s = 9.0;  // beyond the field's range: clamped, and saturated
+    d.endurance_orbits = 0.2;
+    d.best_turn_steps = -2;
+    d.aft_side = 3;
+    d.mismatches = 300;
+    d.exhausted = false;
+    d.side_pct = {100.0, 99.8, 50.0, 0.0, 12.3, 130.0};
+    d.facesheet_pct = 97.0;
+    return d;
+  }
   std::uint64_t overruns() const noexcept override { return 70000; }
   bool power = true;
 };
@@ -108,7 +125,8 @@ TEST(TelemetryHousekeeping, FramesCarryTheSourceWithSaturation) {
   for (std::uint32_t v : {100u, 300u, 200u}) exec.stats().record(v);
   port.queue(fsw::testing::tick(0, 0.0));
   ASSERT_TRUE(exec.run_cycle(nullptr));
-  ASSERT_EQ(port.sent.size(), 6u);  // 5 HK frames, then the StepAck
+  ASSERT_EQ(port.sent.size(), 8u);  // 7 HK frames, then the StepAck
+  EXPECT_EQ(hk.counters().pack_failed, 0u);
   msgs::HkMode m;
   ASSERT_TRUE(m.unpack(port.sent[0].data.data(), port.sent[0].length));
   EXPECT_EQ(port.sent[0].id, msgs::HkMode::frame_id);
@@ -145,6 +163,69 @@ TEST(TelemetryHousekeeping, FramesCarryTheSourceWithSaturation) {
   EXPECT_EQ(w.battery_valid, 1);
   EXPECT_EQ(w.propulsion_power_w, 90);
   EXPECT_NEAR(w.owed_impulse_n_s, 65.535, 1e-9);  // saturated
+  msgs::HkDups d;
+  ASSERT_EQ(port.sent[5].id, msgs::HkDups::frame_id);
+  ASSERT_TRUE(d.unpack(port.sent[5].data.data(), port.sent[5].length));
+  EXPECT_NEAR(d.along_track_n_s, 1.3333, 1e-9);
+  EXPECT_NEAR(d.levelled_n_s, 6.5535, 1e-9);  // clamped
+  EXPECT_NEAR(d.endurance_orbits, 0.2, 1e-9);
+  EXPECT_EQ(d.best_turn_steps, -2);
+  EXPECT_EQ(d.aft_side, 3);
+  EXPECT_EQ(d.mismatches, 255);  // saturated
+  EXPECT_EQ(d.exhausted, 0);
+  EXPECT_EQ(d.saturated, 1);
+  msgs::HkDupsSides sd;
+  ASSERT_EQ(port.sent[6].id, msgs::HkDupsSides::frame_id);
+  ASSERT_TRUE(sd.unpack(port.sent[6].data.data(), port.sent[6].length));
+  EXPECT_EQ(sd.side0_pct, 100.0);
+  EXPECT_EQ(sd.side1_pct, 100.0);  // 99.8 to the 0.5 % step
+  EXPECT_EQ(sd.side2_pct, 50.0);
+  EXPECT_EQ(sd.side3_pct, 0.0);
+  EXPECT_EQ(sd.side4_pct, 12.5);
+  EXPECT_EQ(sd.side5_pct, 100.0);  // clamped
+  EXPECT_EQ(sd.facesheet_pct, 97.0);
+}
+
+TEST(TelemetryHousekeeping, HkDupsSaysWhenNothingWasClampedAndWhenNoDragIsKnownYet) {
+  struct InRange final : fsw::HousekeepingSource {
+    fsw::ModeTelemetry mode_telemetry(const fsw::CycleContext&) const noexcept override { return {}; }
+    fsw::CounterTelemetry counter_telemetry() const noexcept override { return {}; }
+    fsw::PropulsionTelemetry propulsion_telemetry() const noexcept override { return {}; }
+    fsw::PowerTelemetry power_telemetry() const noexcept override { return {true, 0, 0, false, 0, 0}; }
+    fsw::DupsTelemetry dups_telemetry() const noexcept override {
+      fsw::DupsTelemetry d{};
+      d.present = true;
+      d.along_track_n_s = 1.0;
+      d.levelled_n_s = 4.0;
+      d.endurance_orbits = endurance;
+      d.exhausted = true;
+      return d;
+    }
+    std::uint64_t overruns() const noexcept override { return 0; }
+    double endurance = 1.5;
+  };
+  for (double endurance : {1.5, std::numeric_limits<double>::infinity()}) {
+    FakeTime time;
+    FakePort port(&time);
+    fsw::Executive exec({fsw::ClockKind::kStepped, 10.0, 8, 100, 10, 5}, port, time);
+    InRange source;
+    source.endurance = endurance;
+    fsw::Housekeeping hk(source, exec);
+    exec.add_group("housekeeping", 10)->add(hk);
+    port.queue(fsw::testing::tick(0, 0.0));
+    ASSERT_TRUE(exec.run_cycle(nullptr));
+    msgs::HkDups d;
+    ASSERT_EQ(port.sent[5].id, msgs::HkDups::frame_id);
+    ASSERT_TRUE(d.unpack(port.sent[5].data.data(), port.sent[5].length));
+    EXPECT_EQ(d.exhausted, 1);
+    if (std::isinf(endurance)) {
+      EXPECT_NEAR(d.endurance_orbits, 81.9, 1e-9);
+      EXPECT_EQ(d.saturated, 1);
+    } else {
+      EXPECT_NEAR(d.endurance_orbits, 1.5, 1e-9);
+      EXPECT_EQ(d.saturated, 0);
+    }
+  }
 }
 
 TEST(TelemetryHousekeeping, NoPowerFrameWhereTheMissionReportsNone) {
@@ -158,7 +239,11 @@ TEST(TelemetryHousekeeping, NoPowerFrameWhereTheMissionReportsNone) {
   port.queue(fsw::testing::tick(0, 0.0));
   ASSERT_TRUE(exec.run_cycle(nullptr));
   ASSERT_EQ(port.sent.size(), 5u);  // HkMode, HkCounters, HkCycle, HkPropulsion, StepAck
-  for (const auto& f : port.sent) EXPECT_NE(f.id, msgs::HkPower::frame_id);
+  for (const auto& f : port.sent) {
+    EXPECT_NE(f.id, msgs::HkPower::frame_id);
+    EXPECT_NE(f.id, msgs::HkDups::frame_id);
+    EXPECT_NE(f.id, msgs::HkDupsSides::frame_id);
+  }
 }
 
 TEST(TelemetryEvents, SenderKeepsItsBudgetAndAllocatesNothing) {
