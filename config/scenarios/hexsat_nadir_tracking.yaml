@@ -95,6 +95,10 @@ criteria:
     check: dups_energy_vs_equations   # Eqs. 33-35 against what the pixels burned
     from_s: 300.0
     rel_tolerance: 0.3
+  - name: propellant_book_agrees
+    check: telemetry_at_most          # fsw's propellant book held against the DupsStatus reports
+    signal: HkDups.mismatches         # (firmware/fsw/propellant_account): no report off the book
+    max: 0
   - name: power_kept
     check: total_at_most              # the battery never left a load unpowered (a brown-out)
     column: power_unmet_j

@@ -544,6 +544,23 @@ def telemetry_at_least(ctx, c):
     return v, f">= {mn:g}", "", v >= mn, f"{frame}.{signal} (ground store, downlink)"
 
 
+def telemetry_at_most(ctx, c):
+    """The largest value of a telemetry signal (Frame.signal) over [from_s, to_s] (the whole
+    store by default) is at most max: a counter that must stay 0, a limit never crossed. A
+    window without a sample of the signal is nothing to judge, never a pass."""
+    frame, signal = _p(c, "signal", kind=str).split(".")
+    s = _series(ctx, frame, signal)
+    t, v = np.asarray(s.t_s), s.array(signal)
+    lo, hi = _p(c, "from_s", -math.inf), _p(c, "to_s", math.inf)
+    inside = (t >= lo) & (t <= hi)
+    if not inside.any():
+        raise NothingToJudge(f"no {frame}.{signal} sample in [{lo:g}, {hi:g}] s ({len(t)} outside it)")
+    worst = float(v[inside].max())
+    mx = _p(c, "max")
+    window = f" in [{lo:g}, {hi:g}] s" if (math.isfinite(lo) or math.isfinite(hi)) else ""
+    return worst, f"<= {mx:g}", "", worst <= mx, f"{frame}.{signal}{window}, {int(inside.sum())} samples (ground store, downlink)"
+
+
 def event_reported(ctx, c):
     """fsw reported the named event (firmware/fsw/telemetry/events.def) in [after_s, until_s]:
     at least min times (count: events), or with arguments summing to at least min (count:
@@ -700,7 +717,8 @@ def _resolve(mission, value):
 
 CHECKS = {f.__name__: f for f in (rate_below, rate_drop, total_at_most, total_at_least, truth_min_at_most, fraction_at_most,
                                    firing_fraction_vs_averaged, along_track_impulse_vs_averaged, face_share,
-                                   mode_reached, no_firing_after_mode, telecommand_refused, telemetry_at_least, event_reported,
+                                   mode_reached, no_firing_after_mode, telecommand_refused, telemetry_at_least, telemetry_at_most,
+                                   event_reported,
                                    plant_counter_at_least, propellant_vs_burn, altitude_band,
                                    nadir_pointing_error, drag_compensated, dups_energy_vs_equations, rig_faults_survived,
                                    cage_error_at_most)}

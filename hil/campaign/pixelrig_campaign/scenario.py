@@ -201,6 +201,7 @@ CRITERION_KEYS = {
     "no_firing_after_mode": (("mode",), ("after_s", "grace_s", "until_s")),
     "telecommand_refused": (("command",), ("result", "after_s", "until_s", "max_silence_s")),
     "telemetry_at_least": (("signal", "min"), ()),
+    "telemetry_at_most": (("signal", "max"), ("from_s", "to_s")),
     "event_reported": (("event", "min"), ("count", "after_s", "until_s")),
     "rig_faults_survived": (("max_recover_s",), ("max_safe_s",)),
     "cage_error_at_most": (("max_nt",), ("percentile", "from_s", "to_s")),

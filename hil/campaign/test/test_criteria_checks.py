@@ -170,6 +170,22 @@ def telemetry_at_least_cases():
     return {PASS: (ctx(run(), counted), c), FAIL: (ctx(run(), missed), c), NOTHING: (ctx(run()), c)}
 
 
+def telemetry_at_most_cases():
+    # HkDups.mismatches: 0 while the book agrees; a report off it at 40 s.
+    c = {"signal": "HkDups.mismatches", "max": 0, "to_s": 30.0}
+    agreed = {"HkDups": Series(t_s=[10.0, 20.0, 30.0, 40.0], values={"mismatches": [0.0, 0.0, 0.0, 1.0]})}
+    off = {"HkDups": Series(t_s=[10.0, 20.0, 30.0], values={"mismatches": [0.0, 2.0, 2.0]})}
+    return {PASS: (ctx(run(), agreed), c), FAIL: (ctx(run(), off), c), NOTHING: (ctx(run()), c)}
+
+
+def test_telemetry_at_most_judges_its_window_only_and_never_an_empty_one():
+    context, c = telemetry_at_most_cases()[PASS]
+    v = criteria.telemetry_at_most(context, dict(c, name="x", to_s=45.0))
+    assert not v[3] and v[0] == 1.0
+    with pytest.raises(criteria.NothingToJudge, match=r"no HkDups.mismatches sample in \[50, inf\] s"):
+        criteria.telemetry_at_most(context, dict(c, name="x", from_s=50.0, to_s=math.inf))
+
+
 def event_reported_cases():
     # TickRejected is event 18, BusError 23 (events.def). Each Event frame: id and argument.
     def events(*rows):
@@ -397,6 +413,7 @@ CASES = {"rig_faults_survived": rig_faults_cases, "cage_error_at_most": cage_err
          "along_track_impulse_vs_averaged": along_track_impulse_vs_averaged_cases, "face_share": face_share_cases,
          "mode_reached": mode_reached_cases, "no_firing_after_mode": no_firing_after_mode_cases,
          "telecommand_refused": telecommand_refused_cases, "telemetry_at_least": telemetry_at_least_cases,
+         "telemetry_at_most": telemetry_at_most_cases,
          "event_reported": event_reported_cases,
          "plant_counter_at_least": plant_counter_at_least_cases, "propellant_vs_burn": propellant_vs_burn_cases,
          "altitude_band": altitude_band_cases, "nadir_pointing_error": nadir_pointing_error_cases,
