@@ -152,6 +152,7 @@ TEST(PropellantAccount, NoHeapInTheCycle) {
   a.reconcile(1, kPixelKg, kPixelKg);
   a.average_drag(1e-3, 0.1);
   EXPECT_GT(a.summary(*table, Vector3d(0, 1, 0), 5400.0).levelled_n_s, 0.0);
+  EXPECT_EQ(guard.allocations(), 0u);
 }
 
 }  // namespace
