@@ -227,6 +227,7 @@ fsw:
     # owed and repaid when power returns.
     catch_up_time_s: 1800.0               # *assumed*: a third of an orbit
     max_demand_ratio: 3.0                 # *assumed*: at most 3 D (the eclipse is ~0.4 of the orbit)
+    max_owed_n_s: 2.0                     # *assumed*: about a night's drag at 250 km with no power (0.7 mN x 2100 s)
   power:
     # What the DuPS may take from the battery (power.battery above: 120 W out at most, 10 W
     # of it the avionics'); BatteryStatus at 1 Hz (config/fsw/fsw.yaml inputs.max_age_s).
@@ -239,6 +240,17 @@ fsw:
     mismatch_pct: 1.0                     # *assumed*: % of a pixel beyond the report's 0.1 % quantum and the last 3 cycles' commands
     exhausted_below_n_s: 0.01             # *assumed*: levelled along-track impulse that counts as none (about 1 pixel in 80 of a side)
     drag_average_s: 5400.0                # *assumed*: about an orbit (edge-on and tracking drag differ tenfold)
+  wear_levelling:
+    # fsw/wear_levelling: turn the plate in yaw by 60 deg steps so that the side with the
+    # most propellant faces aft (docs/physics.md section 2, "Propellant endurance"): never
+    # turned, drag compensation reaches only a third of the edge pixels' impulse.
+    enabled: true
+    check_interval_s: 60.0                # *assumed*: the account's summary is O(pixels)
+    min_gain: 0.2                         # *assumed*: the hysteresis: turn for 20 % more along-track impulse than now
+    min_gain_n_s: 0.02                    # *assumed*: and for at least ~3 pixels' worth (7.6 mN s each)
+    max_error_deg: 5.0                    # *assumed*: no turn started mid-slew or unsettled
+    max_rate_deg_s: 0.1                   # *assumed*: twice the orbit rate at 250 km; 60 deg in 700 s
+    max_accel_deg_s2: 0.001               # *assumed*: well inside the edge pixels' yaw torque
   ground_tracking:
     # Active ground tracking (docs/physics.md section 2): the AGT reference while the nearest
     # target is within the tracking window (hexsat_attitude.tracking_half_window_deg) plus

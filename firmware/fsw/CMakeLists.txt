@@ -18,6 +18,7 @@ set(PIXELRIG_FSW_MODULES
   vat_deorbit
   hall_manoeuvre
   propellant_account
+  wear_levelling
   dups_pointing
   configuration
   app

@@ -29,7 +29,7 @@ MISSION_IDS = {"cubedealps": 0, "hexsat": 1, "pogsat": 2}
 OPCODES = {"NoOp": 0, "SetMode": 1, "SetParameter": 2, "Arm": 3, "FireEnable": 4, "Disarm": 5,
            "ResetCounters": 6, "ClearFaults": 7}
 MODES = {"boot": 0, "safe": 1, "detumble": 2, "vat_deorbit": 3, "nadir_pointing": 4, "ground_tracking": 5,
-         "orbit_lowering": 6, "station_keeping": 7, "hall_deorbit": 8}
+         "orbit_lowering": 6, "station_keeping": 7, "hall_deorbit": 8, "drag_comp_exhausted": 9}
 PARAMETERS = {"sn_firing": 1, "vat_command_duration_s": 2, "detumble_exit_rate_rad_s": 3,
               "detumble_exit_confirm_s": 4, "replay_input": 65535}
 RE_M = 6378137.0

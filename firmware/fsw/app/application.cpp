@@ -234,6 +234,8 @@ DupsTelemetry Application::dups_telemetry() const noexcept {
   t.aft_side = static_cast<std::uint8_t>(p.aft_side);
   t.mismatches = dups_->account().mismatches();
   t.exhausted = p.exhausted;
+  t.turning = dups_->wear_levelling().turning();
+  t.turns = dups_->wear_levelling().turns();
   for (std::size_t k = 0; k < t.side_pct.size(); ++k) {
     t.side_pct[k] = 100.0 * p.budget.sides[k].propellant_kg / side_full_kg;
     edge_kg += p.budget.sides[k].propellant_kg;

@@ -96,6 +96,12 @@ struct Reader {
     if (!n.IsScalar()) fail(file, path + "." + key, "must be a string");
     return n.Scalar();
   }
+  //! YAML's true or false, nothing else (a 1 or "yes" is refused: a switch is read as typed).
+  bool flag(const YAML::Node& parent, const std::string& path, const std::string& key) const {
+    const YAML::Node n = node(parent, path, key);
+    if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) return n.Scalar() == "true";
+    fail(file, path + "." + key, "must be true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a structure")) + "'");
+  }
 };
 
 YAML::Node load_yaml(const std::string& path, const char* what) {
@@ -128,7 +134,7 @@ Mode mode_named(const Reader& r, const std::string& field, const std::string& na
     }
   }
   fail(r.file, field, "unknown mode '" + name + "' (safe, detumble, vat_deorbit, nadir_pointing, "
-                      "ground_tracking, orbit_lowering, station_keeping, hall_deorbit)");
+                      "ground_tracking, orbit_lowering, station_keeping, hall_deorbit, drag_comp_exhausted)");
 }
 
 // The algorithm loaders throw their own error types (all std::runtime_error); the message
@@ -263,6 +269,8 @@ void load_dups(const std::string& file, const YAML::Node& mission, const YAML::N
   d->drag.bulge_exponent = r.number(drag, "fsw.drag", "bulge_exponent", 2.0, 6.0);
   d->drag.catch_up_time_s = r.number(drag, "fsw.drag", "catch_up_time_s", 1.0, 1e5);
   d->drag.max_demand_ratio = r.number(drag, "fsw.drag", "max_demand_ratio", 1.0, 10.0);
+  // HkPower.owed_impulse_n_s carries at most 65.535 N s: a cap within it never saturates.
+  d->drag.max_owed_n_s = r.number(drag, "fsw.drag", "max_owed_n_s", 0.0, 65.5);
 
   const YAML::Node pw = r.node(fsw, "fsw", "power");
   d->power.battery_share_w = r.number(pw, "fsw.power", "battery_share_w", 0.0, 1600.0);
@@ -272,6 +280,16 @@ void load_dups(const std::string& file, const YAML::Node& mission, const YAML::N
   d->propellant.mismatch_pct = r.number(prop, "fsw.propellant", "mismatch_pct", 0.0, 100.0);
   d->propellant.exhausted_below_n_s = r.number(prop, "fsw.propellant", "exhausted_below_n_s", 0.0, 100.0);
   d->propellant.drag_average_s = r.number(prop, "fsw.propellant", "drag_average_s", 1.0, 1e6);
+
+  const YAML::Node wl = r.node(fsw, "fsw", "wear_levelling");
+  d->wear_levelling.enabled = r.flag(wl, "fsw.wear_levelling", "enabled");
+  d->wear_levelling.check_interval_s = r.number(wl, "fsw.wear_levelling", "check_interval_s", 0.1, 1e5);
+  d->wear_levelling.min_gain = r.number(wl, "fsw.wear_levelling", "min_gain", 0.0, 10.0);
+  d->wear_levelling.min_gain_n_s = r.number(wl, "fsw.wear_levelling", "min_gain_n_s", 0.0, 100.0);
+  d->wear_levelling.max_error_rad = kDeg * r.number(wl, "fsw.wear_levelling", "max_error_deg", 0.01, 90.0);
+  d->wear_levelling.limits.max_rate_rad_s = kDeg * r.number(wl, "fsw.wear_levelling", "max_rate_deg_s", 1e-4, 10.0);
+  d->wear_levelling.limits.max_accel_rad_s2 =
+      kDeg * r.number(wl, "fsw.wear_levelling", "max_accel_deg_s2", 1e-6, 1.0);
 
   const YAML::Node gt = r.node(fsw, "fsw", "ground_tracking");
   d->agt_margin_rad = kDeg * r.number(gt, "fsw.ground_tracking", "margin_deg", 0.0, 30.0);

@@ -41,11 +41,14 @@ DupsPointingController::DupsPointingController(const DupsPointingConfig& config,
                      config_.scheduler.spacecraft.mass_flow_per_power_kg_s_w)) {
     throw std::runtime_error("dups_pointing: the propellant account refuses its configuration");
   }
+  if (!wear_.init(config_.wear_levelling)) {
+    throw std::runtime_error("dups_pointing: wear levelling refuses its configuration");
+  }
   fuel_full_kg_ = static_cast<double>(scheduler_.table().size()) * config_.scheduler.spacecraft.pixel_mass_kg;
 }
 
 bool DupsPointingController::may_enter(Mode to, ModeReason) noexcept {
-  if (to != Mode::kNadirPointing && to != Mode::kGroundTracking) return true;
+  if (to != Mode::kNadirPointing && to != Mode::kGroundTracking && to != Mode::kDragCompExhausted) return true;
   return attitude_.valid() && orbit_.valid();
 }
 
@@ -124,6 +127,14 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
       tracking_ = true;
     }
   }
+  // Wear levelling: weighed against the flight direction of the previous cycle (the
+  // summary is O(pixels), hence the check interval), never inside a tracking window.
+  if (!tracking_ && orbit_period_s_ > 0.0 && wear_.check_due(ctx.time_s)) {
+    const PropellantSummary p = account_.summary(scheduler_.table(), v_hat_b_, orbit_period_s_);
+    const WearLevelDecision d = wear_.check(ctx.time_s, p.turn, attitude_error_rad_);
+    if (d.turn) events_.emit(EventId::kWearLevelTurn, d.steps);
+  }
+  ref = hexsat_attitude::yawed(ref, wear_.yaw(ctx.time_s));
   hexsat_attitude::ControllerInput in{ref, attitude_.q_ib(), s.gyro.value};
   const hexsat_attitude::ControllerOutput out = controller_.update(in);
   torque_nm_ = out.torque_b_nm;
@@ -149,7 +160,11 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
   v_hat_b_ = v_hat_b;
   const double r_m = orbit_.position_eci_m().norm();
   orbit_period_s_ = 2.0 * 3.14159265358979323846 * std::sqrt(r_m * r_m * r_m / config_.attitude.orbit.earth_mu_m3_s2);
-  const double demand_n = std::max(0.0, std::min(drag_n_ + owed_n_s_ / dc.catch_up_time_s, dc.max_demand_ratio * drag_n_));
+  const bool exhausted = modes_.mode() == Mode::kDragCompExhausted;
+  if (exhausted) owed_n_s_ = 0.0;
+  const double demand_n =
+      exhausted ? 0.0
+                : std::max(0.0, std::min(drag_n_ + owed_n_s_ / dc.catch_up_time_s, dc.max_demand_ratio * drag_n_));
   force_n_ = demand_n * v_hat_b;
 
   last_firings_ = 0;
@@ -179,7 +194,9 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
     events_.emit(EventId::kScheduleShortfall, bits);
   }
   shortfall_ = !st.demand_met;
-  owed_n_s_ += (drag_n_ - st.force_delivered_b_n.dot(v_hat_b)) * ctx.period_s;
+  if (!exhausted) {
+    owed_n_s_ = std::min(owed_n_s_ + (drag_n_ - st.force_delivered_b_n.dot(v_hat_b)) * ctx.period_s, dc.max_owed_n_s);
+  }
   for (std::size_t i = 0; i < plan.count; ++i) {
     const pixel_scheduler::Firing& fr = plan.firings[i];
     msgs::DupsFireCommand m;
@@ -216,12 +233,23 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
   last_firings_ = 0;
   tracking_ = false;
   const Mode mode = modes_.mode();
-  if (mode != Mode::kNadirPointing && mode != Mode::kGroundTracking) {
+  const bool compensating = mode == Mode::kNadirPointing || mode == Mode::kGroundTracking;
+  if (!compensating && mode != Mode::kDragCompExhausted) {
     owed_n_s_ = 0.0;
+    wear_.settle();
   } else if (!attitude_.valid() || !orbit_.valid()) {
     modes_.force(Mode::kSafe, ModeReason::kAttitudeLost);
   } else {
     point(ctx, when);
+    if (compensating && ctx.time_s - last_exhaustion_check_s_ >= 1.0) {
+      last_exhaustion_check_s_ = ctx.time_s;
+      const PropellantSummary p = propellant_summary();
+      if (p.exhausted) {
+        events_.emit(EventId::kDragCompExhausted, static_cast<std::int32_t>(std::lround(1000.0 * p.levelled_n_s)));
+        modes_.set_fault(Fault::kPropellant);
+        modes_.request(Mode::kDragCompExhausted, ModeReason::kPropellantExhausted);
+      }
+    }
   }
   // A cycle that fired nothing still moves the account's lead window on.
   if (!recorded_) account_.record_cycle(nullptr, 0);

@@ -37,11 +37,20 @@
 //             firings for the next cycle, one DupsFireCommand each (slot = its index).
 // No attitude (never determined, or no fix for max_unaided_s) or no orbit in a pointing
 // mode: safe (kAttitudeLost). Entering a pointing mode needs both (ModeListener).
+// Exhaustion: once a second in nadir_pointing and ground_tracking the account says whether
+// any along-track impulse is left (levelled, every side turned aft in turn); when none is,
+// event DragCompExhausted, fault bit kPropellant, and mode drag_comp_exhausted: the nadir
+// reference held with whatever pixels remain (the facesheets: tilt, not yaw), no drag
+// demand and nothing owed. The owed impulse is capped at fsw.drag.max_owed_n_s in every
+// mode, so neither the demand nor HkPower.owed_impulse_n_s grows without bound.
 // DupsStatus reports: a failed pixel is never fired again (PixelFailed event); reported
 // fuel replaces the scheduler's estimate, after the propellant account has held it against
 // fsw's own book (propellant_account.hpp): beyond the bound, event PropellantMismatch (the
 // first per pixel) and the fault bit kPropellant. The account also averages the drag
 // estimate and sums the propellant and along-track impulse per side (propellant()).
+// Wear levelling (wear_levelling.hpp): every check interval, outside a tracking window, the
+// account's best yaw turn is weighed; a turn worth its hysteresis is flown on top of the
+// mode's reference (event WearLevelTurn), and its yaw held afterwards.
 // No heap, no exceptions after construction (the scheduler and pixel table, ~400 kB, live
 // in this object: construct it on the heap at start-up).
 #pragma once
@@ -59,6 +68,7 @@
 #include "pixel_scheduler.hpp"
 #include "propellant_account.hpp"
 #include "telemetry.hpp"
+#include "wear_levelling.hpp"
 
 namespace pixelrig::fsw {
 
@@ -75,6 +85,7 @@ struct OnboardDragConfig {
   double accommodation;              //!< [-] alpha
   double bulge_exponent;             //!< [-] Harris-Priester n (2 low inclination .. 6 polar)
   double catch_up_time_s;            //!< [s] the owed impulse is repaid over this time
+  double max_owed_n_s;               //!< [N s] the owed impulse is held at most this (HkPower's range)
   double max_demand_ratio;           //!< [-] demand at most this times D
 };
 
@@ -94,6 +105,7 @@ struct DupsPointingConfig {
   OnboardDragConfig drag;
   OnboardPowerConfig power;
   PropellantAccountConfig propellant;
+  WearLevellingConfig wear_levelling;
   double agt_margin_rad;            //!< [rad] AGT reference this far beyond the window
   double max_cross_track_rad;       //!< [rad] a target further off the ground track is not on this pass
   static constexpr std::size_t kMaxTargets = 16;
@@ -125,6 +137,7 @@ class DupsPointingController final : public Component, public ModeListener {
   std::size_t firings_last_cycle() const noexcept { return last_firings_; }
   const pixel_scheduler::PixelScheduler& scheduler() const noexcept { return scheduler_; }
   const PropellantAccount& account() const noexcept { return account_; }
+  const WearLevelling& wear_levelling() const noexcept { return wear_; }
   //! The account's summary at the estimated flight direction (no direction before the first
   //! pointing cycle). O(pixels): for housekeeping, not every cycle.
   PropellantSummary propellant_summary() const noexcept;
@@ -155,6 +168,7 @@ class DupsPointingController final : public Component, public ModeListener {
   hexsat_attitude::AttitudeController controller_;
   pixel_scheduler::PixelScheduler scheduler_;
   PropellantAccount account_;
+  WearLevelling wear_;
   Eigen::Vector3d v_hat_b_ = Eigen::Vector3d::Zero();  //!< air-relative flight direction, body
   double orbit_period_s_ = 0.0;                         //!< [s] of the estimated orbit
   bool recorded_ = false;                               //!< this cycle's firings are in the account
@@ -168,6 +182,7 @@ class DupsPointingController final : public Component, public ModeListener {
   double owed_n_s_ = 0.0;
   double power_available_w_ = 0.0;
   bool tracking_ = false;
+  double last_exhaustion_check_s_ = -1e300;
   bool acquired_reported_ = false;
   bool shortfall_ = false;
   std::size_t last_firings_ = 0;

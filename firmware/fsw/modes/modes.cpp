@@ -23,6 +23,7 @@ const char* mode_name(Mode m) noexcept {
     case Mode::kOrbitLowering: return "orbit_lowering";
     case Mode::kStationKeeping: return "station_keeping";
     case Mode::kHallDeorbit: return "hall_deorbit";
+    case Mode::kDragCompExhausted: return "drag_comp_exhausted";
   }
   return "?";
 }
@@ -35,6 +36,7 @@ bool thrusting(Mode m) noexcept {
     case Mode::kOrbitLowering:
     case Mode::kStationKeeping:
     case Mode::kHallDeorbit:
+    case Mode::kDragCompExhausted:  // attitude with the facesheet pixels
       return true;
     default:
       return false;
@@ -65,6 +67,7 @@ ModeConfig default_mode_config(Mission mission, std::uint8_t cup_faces, bool hal
       const auto pointing = static_cast<std::uint8_t>(gyro | mag | sun | array | gnss);
       need(Mode::kNadirPointing, pointing);
       need(Mode::kGroundTracking, pointing);
+      need(Mode::kDragCompExhausted, pointing);
       c.after_boot = Mode::kDetumble;
       c.after_detumble = Mode::kNadirPointing;
       break;

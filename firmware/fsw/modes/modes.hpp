@@ -10,6 +10,8 @@
 //   6 orbit_lowering   pogsat            Hall thruster, full-sun gated (phase 1)
 //   7 station_keeping  pogsat            phase 2: raise from 210 km back to 260 km
 //   8 hall_deorbit     pogsat            phase 3: down to 75 km
+//   9 drag_comp_exhausted hexsat         Nadir held with what is left (the facesheets), no drag
+//                                        compensation: along-track authority is gone
 //
 // Transitions, each recorded as a ModeChanged event with its reason (ModeReason):
 //   boot -> modes.after_boot        kBootComplete, boot_duration_s after the first cycle,
@@ -26,6 +28,9 @@
 //   hall_deorbit -> safe            kDeorbitComplete (hall controller)
 //   vat_deorbit -> safe, ... -> safe kPropellantExhausted
 //   nadir_pointing, ground_tracking -> safe  kAttitudeLost (no attitude fix for too long)
+//   nadir_pointing, ground_tracking -> drag_comp_exhausted  kPropellantExhausted (dups_pointing:
+//                                   the levelled along-track impulse is gone; event
+//                                   DragCompExhausted, fault bit kPropellant)
 // A mode is left for safe at once when its sensors fail; safe is left only by telecommand
 // (or boot's after_boot): recovering sensors do not re-enter a mode by themselves.
 //
@@ -59,8 +64,9 @@ enum class Mode : std::uint8_t {
   kOrbitLowering = 6,
   kStationKeeping = 7,
   kHallDeorbit = 8,
+  kDragCompExhausted = 9,
 };
-inline constexpr std::size_t kModeCount = 9;
+inline constexpr std::size_t kModeCount = 10;
 const char* mode_name(Mode m) noexcept;  //!< configuration names: "safe", "vat_deorbit", ...
 //! Modes in which the interlock may let a thruster fire.
 bool thrusting(Mode m) noexcept;

@@ -98,6 +98,9 @@ void Housekeeping::run(const CycleContext& ctx) noexcept {
   d.aft_side = std::min<std::uint8_t>(dt.aft_side, 5);
   d.mismatches = saturate(dt.mismatches, 255);
   d.exhausted = dt.exhausted ? 1.0 : 0.0;
+  d.turning = dt.turning ? 1.0 : 0.0;
+  if (dt.turns > 7) saturated = true;
+  d.turns = saturate(dt.turns, 7);
   d.saturated = saturated ? 1.0 : 0.0;
   send(d);
 

@@ -73,6 +73,8 @@ struct DupsTelemetry {
   std::uint8_t aft_side;           //!< 0 .. 5
   std::uint32_t mismatches;        //!< reports off the book
   bool exhausted;
+  bool turning;                    //!< a wear-levelling yaw turn is flown
+  std::uint32_t turns;             //!< wear-levelling turns since boot
   std::array<double, 6> side_pct;  //!< [%] of a full side
   double facesheet_pct;            //!< [%] of the full facesheets
 };

@@ -100,6 +100,8 @@ TEST(ConfigurationMissions, TheShippedMissionsLoad) {
   EXPECT_TRUE(h.bdot && h.dups);
   EXPECT_EQ(h.modes.after_detumble, fsw::Mode::kNadirPointing);
   EXPECT_EQ(h.dups->target_count, 2u);
+  EXPECT_TRUE(h.dups->wear_levelling.enabled);
+  EXPECT_NEAR(h.dups->wear_levelling.limits.max_rate_rad_s, 0.1 * 3.14159265358979323846 / 180.0, 1e-15);
   double days = 0;
   ASSERT_TRUE(fsw::parse_utc("2026-01-01T00:00:00Z", days));  // the plant's orbit.epoch_utc
   EXPECT_DOUBLE_EQ(h.dups->epoch_days_utc, days);
@@ -146,6 +148,10 @@ TEST(ConfigurationErrors, NameTheFileAndTheField) {
   EXPECT_TRUE(has(e, "fsw.drag.temperature_k: must be a number, got 'high'")) << e;
   e = config_error("hexsat", [](YAML::Node& m) { m["fsw"]["navigation"]["epoch_utc"] = "soon"; });
   EXPECT_TRUE(has(e, "fsw.navigation.epoch_utc: 'soon' is not")) << e;
+  e = config_error("hexsat", [](YAML::Node& m) { m["fsw"]["wear_levelling"]["enabled"] = 1; });
+  EXPECT_TRUE(has(e, "fsw.wear_levelling.enabled: must be true or false, got '1'")) << e;
+  e = config_error("hexsat", [](YAML::Node& m) { m["fsw"]["wear_levelling"]["max_rate_deg_s"] = 0.0; });
+  EXPECT_TRUE(has(e, "fsw.wear_levelling.max_rate_deg_s: must be in [")) << e;
   e = config_error("pogsat", [](YAML::Node&) {}, [](YAML::Node& f) { f["executive"]["base_rate_hz"] = 0.0; });
   EXPECT_TRUE(has(e, "fsw.yaml: executive.base_rate_hz: must be in [0.1, 1000], got 0")) << e;
   e = config_error("pogsat", [](YAML::Node&) {}, [](YAML::Node& f) { f["inputs"]["max_age_s"].remove("gnss"); });

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <set>
 
 #include "controller_rig.hpp"
@@ -26,13 +27,17 @@ constexpr double kRe = 6378137.0, kDeg = nav::kPi / 180.0;
 
 struct Rig : fsw::testing::ControllerRig {
   //! target_latitude_deg: one ground target at that latitude, longitude 0 (else the config's);
-  //! catch_up_time_s: fsw.drag.catch_up_time_s (else the config's).
-  explicit Rig(double target_latitude_deg = NAN, double catch_up_time_s = NAN) : ControllerRig("hexsat") {
+  //! catch_up_time_s: fsw.drag.catch_up_time_s (else the config's); edit: any other change
+  //! to the configuration before the controller is made (it is a mode listener from then on).
+  explicit Rig(double target_latitude_deg = NAN, double catch_up_time_s = NAN,
+               const std::function<void(fsw::DupsPointingConfig&)>& edit = nullptr)
+      : ControllerRig("hexsat") {
     if (std::isfinite(target_latitude_deg)) {
       config.dups->targets[0] = {target_latitude_deg * kDeg, 0.0};
       config.dups->target_count = 1;
     }
     if (std::isfinite(catch_up_time_s)) config.dups->drag.catch_up_time_s = catch_up_time_s;
+    if (edit) edit(*config.dups);
     dups = std::make_unique<fsw::DupsPointingController>(*config.dups, bus, modes, parameters, events, output);
     modes.add_listener(*dups);
     // A polar orbit at 250 km, over the equator at longitude 0 at t = 0, heading north.
@@ -267,6 +272,129 @@ TEST(DupsPointing, AReportOffTheBookIsAMismatchOncePerPixelAndTheReportWins) {
   EXPECT_LT(sum.budget.sides[side].impulse_n_s, sum.budget.sides[(side + 3) % 6].impulse_n_s + 1e-12);
   EXPECT_GT(sum.drag_average_n, 0.0);
   EXPECT_GT(sum.endurance_s, 0.0);
+}
+
+namespace {
+//! Reports every edge pixel of the sides `which` selects empty, 50 reports a cycle.
+template <typename Which>
+std::size_t empty_edge_pixels(Rig& r, Which which) {
+  const auto& table = r.dups->scheduler().table();
+  std::size_t emptied = 0;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const std::size_t line = table.pixel(i).line;
+    if (line >= pixelrig::pixel_scheduler::kEdgeLines || !which(line / 2)) continue;
+    msgs::DupsStatus st;
+    st.pixel = static_cast<double>(i);
+    st.fuel_pct = 0.0;
+    st.health = 0;
+    st.counter = 1;
+    r.pending.push_back(pixelrig::fsw::testing::frame_of(st));
+    if (++emptied % 50 == 0) r.cycle();  // within BusInput's 64 DupsStatus reports a cycle
+  }
+  r.cycle();
+  return emptied;
+}
+}  // namespace
+
+// Wear levelling: with the aft side and its two neighbours reported empty, the three full
+// sides face forward; the next check (fsw.wear_levelling.check_interval_s) turns the plate
+// by 180 deg (3 steps), flown as a yaw of the reference; disabled, it never turns.
+TEST(DupsPointing, WearLevellingTurnsTheFullestSideAft) {
+  struct Flight {
+    bool turned = false, event = false;
+    std::uint32_t turns = 0;
+    double error_end_rad = 0.0, yaw_torque_end_nm = 0.0;
+  };
+  // Both flights last the same number of cycles, so that they compare at the same instant.
+  const auto fly = [](bool enabled) {
+    Flight out;
+    Rig r(NAN, NAN, [enabled](fsw::DupsPointingConfig& c) { c.wear_levelling.enabled = enabled; });
+    for (int k = 0; k < 15; ++k) r.cycle();
+    EXPECT_EQ(r.modes.request(fsw::Mode::kNadirPointing, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+    r.modes.arm();
+    r.modes.fire_enable();
+    for (int k = 0; k < 10; ++k) r.cycle();
+    EXPECT_FALSE(r.saw_event(fsw::EventId::kWearLevelTurn)) << "a full plate turned";
+    const std::size_t aft = r.dups->propellant_summary().aft_side;
+    const std::size_t emptied = empty_edge_pixels(
+        r, [aft](std::size_t side) { return side == aft || side == (aft + 1) % 6 || side == (aft + 5) % 6; });
+    EXPECT_GT(emptied, 150u);  // three sides of 60 edge pixels (s = 0.55 m)
+    const fsw::PropellantSummary before = r.dups->propellant_summary();
+    EXPECT_EQ(before.turn.steps, 3);
+    EXPECT_LT(before.along_track_n_s, 0.01);
+    for (int k = 0; k < 700; ++k) {
+      r.cycle();
+      out.turned |= r.dups->wear_levelling().turning();
+      out.event |= r.saw_event(fsw::EventId::kWearLevelTurn);
+    }
+    for (int k = 0; k < 1000; ++k) r.cycle();
+    out.turns = r.dups->wear_levelling().turns();
+    out.error_end_rad = r.dups->attitude_error_rad();
+    out.yaw_torque_end_nm = r.dups->torque_demand_nm().z();
+    return out;
+  };
+  const Flight on = fly(true), off = fly(false);
+  EXPECT_TRUE(on.turned && on.event);
+  EXPECT_EQ(on.turns, 1u);
+  EXPECT_FALSE(off.turned || off.event);
+  EXPECT_EQ(off.turns, 0u);
+  // The turn is flown on top of the reference: 100 s or more into it (the check comes within
+  // 60 s; 0.001 deg/s^2 from rest) the reference has turned 5 to 9 deg about z from the
+  // attitude the rig holds still. (Without levelling the error is the Earth's rotation of the
+  // fix the rig repeats, ~0.7 deg in 170 s: that rigs the margin.)
+  EXPECT_GT(on.error_end_rad - off.error_end_rad, 4.0 * kDeg);
+  EXPECT_LT(on.error_end_rad - off.error_end_rad, 10.0 * kDeg);
+  EXPECT_GT(std::abs(on.yaw_torque_end_nm), 10.0 * std::abs(off.yaw_torque_end_nm));
+}
+
+// Exhaustion: every edge pixel spent, so no side can push along track however the plate
+// turns: within a second the event, the fault bit and drag_comp_exhausted, where nothing
+// is demanded along track and nothing owed, and the facesheets still hold the attitude.
+TEST(DupsPointing, ExhaustedAlongTrackAuthorityIsAModeWithoutDragDemand) {
+  Rig r;
+  for (int k = 0; k < 15; ++k) r.cycle();
+  ASSERT_EQ(r.modes.request(fsw::Mode::kNadirPointing, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+  r.modes.arm();
+  r.modes.fire_enable();
+  for (int k = 0; k < 20; ++k) r.cycle();
+  EXPECT_FALSE(r.saw_event(fsw::EventId::kDragCompExhausted));
+  // Five sides empty: the sixth still gives along-track impulse once turned aft.
+  empty_edge_pixels(r, [](std::size_t side) { return side != 4; });
+  for (int k = 0; k < 20; ++k) r.cycle();
+  EXPECT_EQ(r.modes.mode(), fsw::Mode::kNadirPointing);
+  EXPECT_FALSE(r.saw_event(fsw::EventId::kDragCompExhausted));
+  EXPECT_GT(r.dups->force_demand_n().norm(), 0.0);
+  empty_edge_pixels(r, [](std::size_t side) { return side == 4; });
+  bool event = false;
+  for (int k = 0; k < 11 && r.modes.mode() != fsw::Mode::kDragCompExhausted; ++k) {
+    r.cycle();
+    event |= r.saw_event(fsw::EventId::kDragCompExhausted);
+  }
+  EXPECT_TRUE(event);
+  ASSERT_EQ(r.modes.mode(), fsw::Mode::kDragCompExhausted);
+  EXPECT_NE(r.modes.faults() & static_cast<std::uint8_t>(fsw::Fault::kPropellant), 0);
+  EXPECT_TRUE(r.dups->propellant_summary().exhausted);
+  std::set<int> lines;
+  for (int k = 0; k < 20; ++k) {
+    for (const auto& f : r.cycle(false)) lines.insert(r.dups->scheduler().table().pixel(static_cast<std::size_t>(f.pixel)).line);
+  }
+  EXPECT_EQ(r.dups->force_demand_n().norm(), 0.0);
+  EXPECT_EQ(r.dups->owed_impulse_n_s(), 0.0) << "nothing owed in eclipse: nothing is demanded";
+  for (int line : lines) EXPECT_GE(line, static_cast<int>(pixelrig::pixel_scheduler::kEdgeLines));
+  // The mode can be left and entered by telecommand like the other pointing modes.
+  EXPECT_EQ(r.modes.request(fsw::Mode::kSafe, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+  EXPECT_EQ(r.modes.request(fsw::Mode::kDragCompExhausted, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+}
+
+TEST(DupsPointing, TheOwedImpulseIsCapped) {
+  Rig r(NAN, NAN, [](fsw::DupsPointingConfig& c) { c.drag.max_owed_n_s = 0.001; });
+  for (int k = 0; k < 15; ++k) r.cycle();
+  ASSERT_EQ(r.modes.request(fsw::Mode::kNadirPointing, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+  r.modes.arm();
+  r.modes.fire_enable();
+  for (int k = 0; k < 100; ++k) r.cycle(false);  // 10 s unpowered: D x 10 s would be owed
+  ASSERT_GT(10.0 * r.dups->drag_estimate_n(), 0.002);
+  EXPECT_DOUBLE_EQ(r.dups->owed_impulse_n_s(), 0.001);
 }
 
 TEST(DupsPointing, GroundTrackingUsesTheAgtReferenceNearATarget) {

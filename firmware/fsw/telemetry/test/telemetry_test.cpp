@@ -106,6 +106,8 @@ struct Source final : fsw::HousekeepingSource {
     d.aft_side = 3;
     d.mismatches = 300;
     d.exhausted = false;
+    d.turning = true;
+    d.turns = 9;  // beyond the field's 3 bits: 7, and saturated
     d.side_pct = {100.0, 99.8, 50.0, 0.0, 12.3, 130.0};
     d.facesheet_pct = 97.0;
     return d;
@@ -173,6 +175,8 @@ TEST(TelemetryHousekeeping, FramesCarryTheSourceWithSaturation) {
   EXPECT_EQ(d.aft_side, 3);
   EXPECT_EQ(d.mismatches, 255);  // saturated
   EXPECT_EQ(d.exhausted, 0);
+  EXPECT_EQ(d.turning, 1);
+  EXPECT_EQ(d.turns, 7);
   EXPECT_EQ(d.saturated, 1);
   msgs::HkDupsSides sd;
   ASSERT_EQ(port.sent[6].id, msgs::HkDupsSides::frame_id);
@@ -199,6 +203,7 @@ TEST(TelemetryHousekeeping, HkDupsSaysWhenNothingWasClampedAndWhenNoDragIsKnownY
       d.levelled_n_s = 4.0;
       d.endurance_orbits = endurance;
       d.exhausted = true;
+      d.turns = 7;  // the field's top: not clamped
       return d;
     }
     std::uint64_t overruns() const noexcept override { return 0; }
@@ -218,6 +223,8 @@ TEST(TelemetryHousekeeping, HkDupsSaysWhenNothingWasClampedAndWhenNoDragIsKnownY
     ASSERT_EQ(port.sent[5].id, msgs::HkDups::frame_id);
     ASSERT_TRUE(d.unpack(port.sent[5].data.data(), port.sent[5].length));
     EXPECT_EQ(d.exhausted, 1);
+    EXPECT_EQ(d.turns, 7);
+    EXPECT_EQ(d.turning, 0);
     if (std::isinf(endurance)) {
       EXPECT_NEAR(d.endurance_orbits, 81.9, 1e-9);
       EXPECT_EQ(d.saturated, 1);
