@@ -635,9 +635,9 @@ def _rotation_matrices(q):
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
-def nadir_attitude_error_deg(truth):
-    """Angle between the body and HexSat's Nadir attitude (firmware/algorithms/hexsat_attitude:
-    body x along track, z to zenith, y along the orbit normal), from the truth's r, v, q."""
+def _nadir_axes(truth):
+    """HexSat's Nadir frame (x along track, z to zenith, y = z x x; ECI, 3 x N each) and the
+    body -> ECI matrices (3 x 3 x N), from the truth's r, v, q."""
     r = np.vstack([truth[f"position_eci_{a}_m"] for a in "xyz"])
     v = np.vstack([truth[f"velocity_eci_{a}_m_s"] for a in "xyz"])
     q = np.vstack([truth[f"q_ib_{c}"] for c in "wxyz"])
@@ -645,22 +645,73 @@ def nadir_attitude_error_deg(truth):
     x = v - (v * z).sum(axis=0) * z
     x /= np.linalg.norm(x, axis=0)
     y = np.cross(z.T, x.T).T
-    rb = _rotation_matrices(q)                       # 3 x 3 x N
+    return x, y, z, _rotation_matrices(q)
+
+
+def _angle_of_trace_deg(tr):
+    return np.degrees(np.arccos(np.clip((tr - 1) / 2, -1, 1)))
+
+
+def nadir_attitude_error_deg(truth):
+    """Angle between the body and HexSat's Nadir attitude (firmware/algorithms/hexsat_attitude:
+    body x along track, z to zenith, y along the orbit normal), from the truth's r, v, q."""
+    x, y, z, rb = _nadir_axes(truth)
     # trace(R_ref^T R_body) = sum over the columns of the reference's axes . the body's
     tr = (x * rb[:, 0, :]).sum(axis=0) + (y * rb[:, 1, :]).sum(axis=0) + (z * rb[:, 2, :]).sum(axis=0)
-    return np.degrees(np.arccos(np.clip((tr - 1) / 2, -1, 1)))
+    return _angle_of_trace_deg(tr)
+
+
+def nadir_error_any_side_aft_deg(truth):
+    """The attitude error against the nearest of the six Nadir attitudes that differ by a
+    60 deg yaw about body z: the hexagon is the same plate with another side aft, and wear
+    levelling (firmware/fsw/wear_levelling) flies each of them in turn."""
+    x, y, z, rb = _nadir_axes(truth)
+    # M = R_ref^T R_body; trace(Rz(psi)^T M) = cos psi (M00 + M11) + sin psi (M10 - M01) + M22
+    dot = lambda a, col: (a * rb[:, col, :]).sum(axis=0)  # noqa: E731
+    m00, m11, m22 = dot(x, 0), dot(y, 1), dot(z, 2)
+    m10, m01 = dot(y, 0), dot(x, 1)
+    best = np.full(m00.shape, -np.inf)
+    for k in range(6):
+        psi = math.radians(60.0 * k)
+        best = np.maximum(best, math.cos(psi) * (m00 + m11) + math.sin(psi) * (m10 - m01) + m22)
+    return _angle_of_trace_deg(best)
+
+
+def nadir_tilt_deg(truth):
+    """Angle of body z (the plate's normal) from the zenith: the part of the Nadir error a
+    yaw turn leaves alone."""
+    _, _, z, rb = _nadir_axes(truth)
+    return np.degrees(np.arccos(np.clip((z * rb[:, 2, :]).sum(axis=0), -1, 1)))
+
+
+def _held_at(ctx, frame, signal, t):
+    """A telemetry signal sample-and-held at the times t (0 before its first sample, and
+    where the ground never received the frame)."""
+    s = ctx.telemetry.get(frame)
+    if s is None or not s.t_s or len(s.array(signal)) == 0:
+        return np.zeros(len(t))
+    ts, v = np.asarray(s.t_s), s.array(signal)
+    i = np.searchsorted(ts, t, side="right") - 1
+    return np.where(i >= 0, v[np.clip(i, 0, len(v) - 1)], 0.0)
 
 
 def nadir_pointing_error(ctx, c):
     """The 95th percentile (and the largest) of the attitude error against the Nadir
-    attitude over the window, at most max_deg."""
+    attitude over the window, at most max_deg. Nadir is any of the six attitudes with a side
+    aft (nadir_error_any_side_aft_deg); while fsw reports a wear-levelling turn
+    (HkDups.turning, held between its 1 Hz samples) only the tilt of the plate is judged:
+    the yaw is then meant to move. How many turns fsw may fly is another criterion's."""
     m = _window(ctx, c)
-    err = nadir_attitude_error_deg(ctx.truth)[m]
+    err = nadir_error_any_side_aft_deg(ctx.truth)[m]
+    turning = _held_at(ctx, "HkDups", "turning", ctx.t[m]) > 0.5
+    err = np.where(turning, nadir_tilt_deg(ctx.truth)[m], err)
     mx = _p(c, "max_deg")
     p95 = float(np.percentile(err, 95))
+    spacing = _sample_spacing_s(ctx.t)
+    turns = f"; {turning.sum() * spacing:.0f} s turning (tilt judged)" if turning.any() else ""
     return p95, f"p95 <= {mx:g}", "deg", p95 <= mx, \
         f"attitude error against Nadir over [{ctx.t[m][0]:.0f}, {ctx.t[m][-1]:.0f}] s: median {np.median(err):.2f}, " \
-        f"p95 {p95:.2f}, max {err.max():.2f} deg"
+        f"p95 {p95:.2f}, max {err.max():.2f} deg{turns}"
 
 
 def drag_compensated(ctx, c):

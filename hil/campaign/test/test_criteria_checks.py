@@ -467,6 +467,35 @@ def test_nadir_error_of_a_10_degree_turn_is_10_degrees(axis):
     assert criteria.nadir_attitude_error_deg(turned) == pytest.approx(np.full(601, 10.0), abs=1e-3)
 
 
+def test_nadir_error_counts_any_side_aft_and_the_tilt_is_the_normal_alone():
+    """The hexagon with another side aft is the same plate pointed at Nadir: a 60 or 120 deg
+    yaw is no error, a 30 deg yaw is the worst (30 deg); the tilt ignores any yaw and sees
+    a roll in full."""
+    truth = hexsat_orbit()
+    for yaw, expected in ((60.0, 0.0), (-120.0, 0.0), (180.0, 0.0), (30.0, 30.0), (70.0, 10.0)):
+        assert criteria.nadir_error_any_side_aft_deg(yawed(truth, yaw)) == \
+            pytest.approx(np.full(601, expected), abs=1e-3), yaw
+        assert criteria.nadir_tilt_deg(yawed(truth, yaw)).max() < 1e-3
+    assert criteria.nadir_attitude_error_deg(yawed(truth, 60.0)) == pytest.approx(np.full(601, 60.0), abs=1e-3)
+    h = 10.0 * DEG / 2
+    q = quaternion_product(np.vstack([truth[f"q_ib_{c}"] for c in "wxyz"]), np.array([math.cos(h), math.sin(h), 0, 0]))
+    rolled = dict(truth, **{f"q_ib_{c}": q[k] for k, c in enumerate("wxyz")})
+    assert criteria.nadir_tilt_deg(rolled) == pytest.approx(np.full(601, 10.0), abs=1e-3)
+
+
+def test_nadir_error_while_fsw_turns_judges_the_tilt_only():
+    """Half way through a wear-levelling turn the yaw is 30 deg off every side: judged only
+    while fsw says it is turning (HkDups.turning), in full otherwise."""
+    c = {"name": "x", "from_s": 300.0, "to_s": 600.0, "max_deg": 5.0}
+    mid_turn = yawed(hexsat_orbit(), 30.0)
+    turning = {"HkDups": Series(t_s=[float(t) for t in range(0, 601)], values={"turning": [1.0] * 601})}
+    settled = {"HkDups": Series(t_s=[float(t) for t in range(0, 601)], values={"turning": [0.0] * 601})}
+    ok = criteria.nadir_pointing_error(ctx(mid_turn, turning), c)
+    assert ok[3] and ok[0] < 1e-3 and "turning (tilt judged)" in ok[4]
+    assert not criteria.nadir_pointing_error(ctx(mid_turn, settled), c)[3]
+    assert not criteria.nadir_pointing_error(ctx(mid_turn), c)[3]  # no HkDups: not turning
+
+
 def test_face_share_counts_sampled_instants():
     v = criteria.face_share(ctx(run(**faces(lambda i: (i % 4 == 0, i % 4 == 2)))), {"name": "x", "tolerance": 0.01})
     assert v[0] == pytest.approx(0.5, abs=0.01) and v[3]
