@@ -246,7 +246,7 @@ fsw:
     # turned, drag compensation reaches only a third of the edge pixels' impulse.
     enabled: true
     check_interval_s: 60.0                # *assumed*: the account's summary is O(pixels)
-    min_gain: 0.2                         # *assumed*: the hysteresis: turn for 20 % more along-track impulse than now
+    min_gain: 0.1                         # *assumed*: the hysteresis: turn to gain 10 % of the levelled impulse left
     min_gain_n_s: 0.02                    # *assumed*: and for at least ~3 pixels' worth (7.6 mN s each)
     max_error_deg: 5.0                    # *assumed*: no turn started mid-slew or unsettled
     max_rate_deg_s: 0.1                   # *assumed*: twice the orbit rate at 250 km; 60 deg in 700 s

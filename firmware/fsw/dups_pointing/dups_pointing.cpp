@@ -131,7 +131,7 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
   // summary is O(pixels), hence the check interval), never inside a tracking window.
   if (!tracking_ && orbit_period_s_ > 0.0 && wear_.check_due(ctx.time_s)) {
     const PropellantSummary p = account_.summary(scheduler_.table(), v_hat_b_, orbit_period_s_);
-    const WearLevelDecision d = wear_.check(ctx.time_s, p.turn, attitude_error_rad_);
+    const WearLevelDecision d = wear_.check(ctx.time_s, p.turn, p.levelled_n_s, attitude_error_rad_);
     if (d.turn) events_.emit(EventId::kWearLevelTurn, d.steps);
   }
   ref = hexsat_attitude::yawed(ref, wear_.yaw(ctx.time_s));

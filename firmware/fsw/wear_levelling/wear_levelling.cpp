@@ -32,7 +32,7 @@ bool WearLevelling::check_due(double t_s) const noexcept {
   return ok_ && config_.enabled && !turning_ && (!have_checked_ || t_s - last_check_s_ >= config_.check_interval_s);
 }
 
-WearLevelDecision WearLevelling::check(double t_s, const dups_propellant::TurnChoice& choice,
+WearLevelDecision WearLevelling::check(double t_s, const dups_propellant::TurnChoice& choice, double levelled_n_s,
                                        double attitude_error_rad) noexcept {
   WearLevelDecision d{false, 0, 0.0, 0.0};
   if (!check_due(t_s)) return d;
@@ -40,7 +40,7 @@ WearLevelDecision WearLevelling::check(double t_s, const dups_propellant::TurnCh
   last_check_s_ = t_s;
   const double gain = choice.impulse_n_s - choice.now_n_s;
   // NaN anywhere fails every comparison below: no turn.
-  const bool worth = choice.steps != 0 && gain >= config_.min_gain * choice.now_n_s && gain >= config_.min_gain_n_s &&
+  const bool worth = choice.steps != 0 && gain >= config_.min_gain * levelled_n_s && gain >= config_.min_gain_n_s &&
                      gain > 0.0;
   if (!worth || !(attitude_error_rad < config_.max_error_rad)) return d;
   if (!turn_.plan(offset_rad_, choice.steps * kStepRad, t_s, config_.limits)) return d;

@@ -9,10 +9,15 @@
 // The decision, every check_interval_s while no turn is flown (the propellant summary is
 // O(pixels), so not every cycle):
 //   trigger  the account's best turn (dups_propellant::best_turn over -2..3 steps) gains at
-//            least min_gain of the along-track impulse as flown now, and at least
-//            min_gain_n_s (so that a nearly empty plate does not turn for crumbs): the
-//            hysteresis that keeps a plate whose sides are nearly level from turning back
-//            and forth;
+//            least min_gain of the levelled impulse left (all usable edge pixels: what the
+//            plate can still give along track, turned as it should be), and at least
+//            min_gain_n_s. The first is the hysteresis: a plate whose sides are nearly
+//            level never turns back and forth, and a full plate spends a good part of its
+//            aft side before the first turn (at 250 km, s = 0.8 m, 10 % is 0.4 N s, some
+//            10 min of drag; 20 times longer at 400 km), rather than turning every few
+//            minutes for a few per cent. The second keeps a nearly empty plate from turning
+//            for crumbs: a 60 deg turn at 0.1 deg/s costs I_zz |dw| / (T_p s) ~ 1.7 kJ at
+//            s = 0.8 m, about 3 pixels' propellant;
 //   when     the attitude error is below max_error (a turn is not started mid-slew, while
 //            tracking a ground target, or before the controller has settled);
 //   turn     a rest-to-rest yaw profile (hexsat_attitude::YawTurn) within max_rate and
@@ -35,7 +40,7 @@ namespace pixelrig::fsw {
 struct WearLevellingConfig {
   bool enabled;
   double check_interval_s;  //!< [s] > 0
-  double min_gain;          //!< [-] >= 0: the hysteresis, a fraction of the impulse now
+  double min_gain;          //!< [-] >= 0: the hysteresis, a fraction of the levelled impulse left
   double min_gain_n_s;      //!< [N s] >= 0
   double max_error_rad;     //!< [rad] > 0: no turn started above this attitude error
   hexsat_attitude::YawTurnLimits limits;
@@ -56,8 +61,9 @@ class WearLevelling {
 
   //! True when a check is due at t_s: enabled, no turn in flight, the interval elapsed.
   bool check_due(double t_s) const noexcept;
-  //! The check at t_s with the account's best turn and the controller's attitude error.
-  WearLevelDecision check(double t_s, const dups_propellant::TurnChoice& choice,
+  //! The check at t_s with the account's best turn, its levelled impulse (PropellantSummary)
+  //! and the controller's attitude error.
+  WearLevelDecision check(double t_s, const dups_propellant::TurnChoice& choice, double levelled_n_s,
                           double attitude_error_rad) noexcept;
   //! The yaw to fly at t_s (the offset, or the turn's profile while it lasts).
   hexsat_attitude::YawState yaw(double t_s) noexcept;

@@ -20,7 +20,7 @@ WearLevellingConfig config() {
   WearLevellingConfig c{};
   c.enabled = true;
   c.check_interval_s = 60.0;
-  c.min_gain = 0.2;
+  c.min_gain = 0.1;
   c.min_gain_n_s = 0.01;
   c.max_error_rad = 5.0 * kDeg;
   c.limits = {0.1 * kDeg, 0.001 * kDeg};  // 60 deg in 700 s (yaw_turn.hpp)
@@ -32,42 +32,46 @@ WearLevelling levelling(WearLevellingConfig c = config()) {
   return w;
 }
 TurnChoice choice(int steps, double impulse, double now) { return TurnChoice{steps, impulse, now}; }
+constexpr double kLevelled = 4.0;  // [N s] a full s = 0.8 m plate's edge pixels
 
 TEST(WearLevelling, AFullPlateNeverTurns) {
   WearLevelling w = levelling();
   // best_turn's tie rule gives 0 steps on a level plate: nothing to gain.
-  EXPECT_FALSE(w.check(0.0, choice(0, 1.34, 1.34), 0.0).turn);
+  EXPECT_FALSE(w.check(0.0, choice(0, 1.34, 1.34), kLevelled, 0.0).turn);
   EXPECT_FALSE(w.turning());
   EXPECT_EQ(w.yaw(10.0).angle_rad, 0.0);
 }
 
-TEST(WearLevelling, TheHysteresisIsAFractionOfTheImpulseNow) {
+TEST(WearLevelling, TheHysteresisIsAFractionOfTheImpulseLeft) {
   WearLevelling below = levelling();
-  EXPECT_FALSE(below.check(0.0, choice(1, 1.19, 1.0), 0.0).turn);  // 19 % more
+  EXPECT_FALSE(below.check(0.0, choice(1, 1.39, 1.0), kLevelled, 0.0).turn);  // 0.39 < 10 % of 4 N s
   WearLevelling above = levelling();
-  const auto d = above.check(0.0, choice(1, 1.21, 1.0), 0.0);      // 21 % more
+  const auto d = above.check(0.0, choice(1, 1.41, 1.0), kLevelled, 0.0);
   EXPECT_TRUE(d.turn);
   EXPECT_EQ(d.steps, 1);
-  EXPECT_NEAR(d.gain_n_s, 0.21, 1e-12);
+  EXPECT_NEAR(d.gain_n_s, 0.41, 1e-12);
   EXPECT_NEAR(d.duration_s, 700.0, 1e-6);
   EXPECT_EQ(above.turns(), 1u);
-  // A nearly empty plate: 50 % more, but of crumbs (below min_gain_n_s).
+  // Late in the plate's life the same fraction is a smaller gain: 0.05 of 0.4 N s left.
+  WearLevelling late = levelling();
+  EXPECT_TRUE(late.check(0.0, choice(-1, 0.30, 0.25), 0.4, 0.0).turn);
+  // A nearly empty plate: a large fraction, but of crumbs (below min_gain_n_s).
   WearLevelling crumbs = levelling();
-  EXPECT_FALSE(crumbs.check(0.0, choice(1, 0.006, 0.004), 0.0).turn);
+  EXPECT_FALSE(crumbs.check(0.0, choice(1, 0.012, 0.004), 0.03, 0.0).turn);
 }
 
 TEST(WearLevelling, NoTurnIsStartedAboveTheAttitudeErrorBound) {
   WearLevelling w = levelling();
-  EXPECT_FALSE(w.check(0.0, choice(2, 2.0, 1.0), 5.1 * kDeg).turn);
-  EXPECT_FALSE(w.check(30.0, choice(2, 2.0, 1.0), 0.1 * kDeg).turn) << "checked again before the interval";
+  EXPECT_FALSE(w.check(0.0, choice(2, 2.0, 1.0), kLevelled, 5.1 * kDeg).turn);
+  EXPECT_FALSE(w.check(30.0, choice(2, 2.0, 1.0), kLevelled, 0.1 * kDeg).turn) << "checked again before the interval";
   EXPECT_FALSE(w.check_due(59.9));
   EXPECT_TRUE(w.check_due(60.0));
-  EXPECT_TRUE(w.check(60.0, choice(2, 2.0, 1.0), 0.1 * kDeg).turn);
+  EXPECT_TRUE(w.check(60.0, choice(2, 2.0, 1.0), kLevelled, 0.1 * kDeg).turn);
 }
 
 TEST(WearLevelling, TheYawFollowsTheProfileAndIsHeldAfterIt) {
   WearLevelling w = levelling();
-  ASSERT_TRUE(w.check(100.0, choice(-1, 2.0, 1.0), 0.0).turn);
+  ASSERT_TRUE(w.check(100.0, choice(-1, 2.0, 1.0), kLevelled, 0.0).turn);
   EXPECT_TRUE(w.turning());
   EXPECT_FALSE(w.check_due(500.0)) << "no check while a turn is flown";
   EXPECT_EQ(w.yaw(100.0).angle_rad, 0.0);
@@ -87,7 +91,7 @@ TEST(WearLevelling, SettlingMidTurnTakesTheTurnAsDoneAndTheOffsetStaysWrapped) {
   WearLevelling w = levelling();
   double t = 0.0;
   for (int i = 0; i < 3; ++i) {  // 3 x 180 deg
-    ASSERT_TRUE(w.check(t, choice(3, 2.0, 1.0), 0.0).turn);
+    ASSERT_TRUE(w.check(t, choice(3, 2.0, 1.0), kLevelled, 0.0).turn);
     w.yaw(t + 10.0);
     w.settle();
     EXPECT_FALSE(w.turning());
@@ -104,13 +108,13 @@ TEST(WearLevelling, DisabledOrRefusedConfigurationsNeverTurn) {
   off.enabled = false;
   WearLevelling w = levelling(off);
   EXPECT_FALSE(w.check_due(0.0));
-  EXPECT_FALSE(w.check(0.0, choice(3, 4.0, 1.0), 0.0).turn);
+  EXPECT_FALSE(w.check(0.0, choice(3, 4.0, 1.0), kLevelled, 0.0).turn);
   for (auto bad : {&WearLevellingConfig::check_interval_s, &WearLevellingConfig::max_error_rad}) {
     WearLevellingConfig c = config();
     c.*bad = 0.0;
     WearLevelling r;
     EXPECT_FALSE(r.init(c));
-    EXPECT_FALSE(r.check(0.0, choice(3, 4.0, 1.0), 0.0).turn);
+    EXPECT_FALSE(r.check(0.0, choice(3, 4.0, 1.0), kLevelled, 0.0).turn);
   }
   WearLevellingConfig nan_gain = config();
   nan_gain.min_gain = std::nan("");
@@ -122,15 +126,17 @@ TEST(WearLevelling, DisabledOrRefusedConfigurationsNeverTurn) {
 
 TEST(WearLevelling, ANanChoiceNeverTurns) {
   WearLevelling w = levelling();
-  EXPECT_FALSE(w.check(0.0, choice(1, std::nan(""), 1.0), 0.0).turn);
+  EXPECT_FALSE(w.check(0.0, choice(1, std::nan(""), 1.0), kLevelled, 0.0).turn);
+  WearLevelling l = levelling();
+  EXPECT_FALSE(l.check(0.0, choice(1, 2.0, 1.0), std::nan(""), 0.0).turn);
   WearLevelling e = levelling();
-  EXPECT_FALSE(e.check(0.0, choice(1, 2.0, 1.0), std::nan("")).turn);
+  EXPECT_FALSE(e.check(0.0, choice(1, 2.0, 1.0), kLevelled, std::nan("")).turn);
 }
 
 TEST(WearLevelling, NoHeapInTheCycle) {
   WearLevelling w = levelling();
   pixelrig::testing::HeapGuard guard;
-  w.check(0.0, choice(1, 2.0, 1.0), 0.0);
+  w.check(0.0, choice(1, 2.0, 1.0), kLevelled, 0.0);
   w.yaw(300.0);
   w.settle();
   EXPECT_EQ(guard.allocations(), 0u);
