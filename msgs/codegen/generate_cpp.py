@@ -80,6 +80,16 @@ def check(db):
                         f"{m.name}.{s.name}: range bound {bound} {s.unit or ''} needs raw "
                         f"{raw}, outside the {s.length}-bit {'signed' if s.is_signed else 'unsigned'} "
                         f"raw range [{lo}, {hi}]")
+                # unpack() accepts the bound's raw value and decodes it as raw * scale +
+                # offset (the same IEEE operations as the generated C): that must land inside
+                # [min, max], or pack() refuses what unpack() accepted (65535 * 0.0001 is
+                # 6.5535000000000005, above a bound of 6.5535; found by fuzz_msgs_codec).
+                decoded = raw * s.scale + s.offset
+                if not s.minimum <= decoded <= s.maximum:
+                    raise DbcError(
+                        f"{m.name}.{s.name}: range bound {bound} {s.unit or ''} decodes from raw {raw} "
+                        f"as {decoded!r}, outside [{s.minimum}|{s.maximum}]: give a bound that is a "
+                        f"whole number of steps in floating point (one step inside)")
 
 
 def struct_name(m):

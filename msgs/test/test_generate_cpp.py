@@ -35,7 +35,10 @@ def generate(tmp_path, old, new):
     (ARGUMENT, ARGUMENT.replace("[-3.4E+038|3.4E+038]", "[3.4E+038|-3.4E+038]"), "TcArgument.value: range"),
     (ARGUMENT, ARGUMENT.replace("[-3.4E+038|3.4E+038]", "[-1e300|1e300]"),
      "TcArgument.value: range bound -1e+300 does not fit a 32-bit float"),
-], ids=["reversed", "scale-0", "max-1e400", "min-1e400", "offset-1e400", "float-reversed", "float-beyond-float32"])
+    (' SG_ along_track_n_s : 0|16@1+ (0.0001,0) [0|6.5534]', ' SG_ along_track_n_s : 0|16@1+ (0.0001,0) [0|6.5535]',
+     "HkDups.along_track_n_s: range bound 6.5535 N.s decodes from raw 65535 as 6.5535000000000005, outside"),
+], ids=["reversed", "scale-0", "max-1e400", "min-1e400", "offset-1e400", "float-reversed", "float-beyond-float32",
+        "bound-off-by-an-ulp"])
 def test_unusable_scaling_is_refused_naming_frame_and_signal(tmp_path, capsys, old, new, what):
     rc, dbc = generate(tmp_path, old, new)
     err = capsys.readouterr().err

@@ -87,8 +87,8 @@ void Housekeeping::run(const CycleContext& ctx) noexcept {
     return clamped(v, lo, hi, step);
   };
   msgs::HkDups d;
-  d.along_track_n_s = field(dt.along_track_n_s, 0.0, 6.5535, 0.0001);
-  d.levelled_n_s = field(dt.levelled_n_s, 0.0, 6.5535, 0.0001);
+  d.along_track_n_s = field(dt.along_track_n_s, 0.0, 6.5534, 0.0001);
+  d.levelled_n_s = field(dt.levelled_n_s, 0.0, 6.5534, 0.0001);
   // No drag estimate yet is an unbounded endurance: the top of the range, and saturated
   // (clamped() would send a non-finite value as 0, the opposite of the truth).
   const bool unbounded = std::isinf(dt.endurance_orbits) && dt.endurance_orbits > 0.0;

@@ -169,7 +169,7 @@ TEST(TelemetryHousekeeping, FramesCarryTheSourceWithSaturation) {
   ASSERT_EQ(port.sent[5].id, msgs::HkDups::frame_id);
   ASSERT_TRUE(d.unpack(port.sent[5].data.data(), port.sent[5].length));
   EXPECT_NEAR(d.along_track_n_s, 1.3333, 1e-9);
-  EXPECT_NEAR(d.levelled_n_s, 6.5535, 1e-9);  // clamped
+  EXPECT_NEAR(d.levelled_n_s, 6.5534, 1e-9);  // clamped
   EXPECT_NEAR(d.endurance_orbits, 0.2, 1e-9);
   EXPECT_EQ(d.best_turn_steps, -2);
   EXPECT_EQ(d.aft_side, 3);
