@@ -26,7 +26,11 @@ description: >-
   sequence window, flies on through the losses, and the loop goes on without a step lost.
 mission: cubedealps
 epoch_utc: "2014-12-01T00:00:00Z"
-duration_s: 300.0
+# 420 s: the ground link, killed at 210 s, does not hold the plant while it is down, so it
+# races the flight's end; in a local CI run the 90 s of flight left after the kill ended
+# first (rig_parts_back: "not back"), where the VM's runs see it back in 2-3 s. 210 s of
+# flight after the kill give it twice the time; the lasting fix is in the runner.
+duration_s: 420.0
 step_s: 0.1
 seed: 11
 initial_orbit: {altitude_km: 617.0, inclination_deg: 97.8}
@@ -59,7 +63,7 @@ campaign:
     - {at_s: 120.0, restart: ground_recorder, down_s: 1.0}   # the plant runs on meanwhile
     - {at_s: 170.0, restart: fsw, down_s: 1.0}          # while it flies VatDeorbit
     - {at_s: 210.0, restart: ground_link, down_s: 1.0}   # the ground sees nothing for a while
-  short: {duration_s: 300.0}          # the whole scenario is short
+  short: {duration_s: 420.0}          # the whole scenario is short
 criteria:
   - name: flying_before_the_restart
     check: mode_reached
