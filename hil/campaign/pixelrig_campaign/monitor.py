@@ -1,7 +1,8 @@
 """Watching a run from the bus: simulated time (StepTick), fsw's mode (HkMode), telecommand
 acknowledgements (TcAck). A python-can reader with kernel filters for just those frames, so
 that it costs the loop nothing it would notice. Keeps the map from wall time to simulated
-time (clock.csv) that places every recorded frame of the ground store on the run's clock."""
+time (clock.csv, clock_map.py) that places every recorded frame of the ground store on the
+run's clock."""
 import socket
 import struct
 import threading
@@ -11,6 +12,8 @@ from dataclasses import dataclass
 import can
 
 from pixelrig_msgs import codec
+
+from .clock_map import ClockMap
 
 STEP_TICK = 0x010
 TC_ACK = 0x280
@@ -33,9 +36,7 @@ class BusMonitor:
         self.armed = False
         self.fire_enabled = False
         self.acks = {}               # sequence -> result name
-        self.clock = []              # [(wall time ns, sim time s)], one per 0.2 s of wall time
-        self.last_tick = None        # (wall time ns, sim time s) of the newest StepTick
-        self._last_clock_ns = 0
+        self.clock = ClockMap()      # wall time ns -> sim time s, every StepTick within 0.05 s
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="bus-monitor", daemon=True)
         self._thread.start()
@@ -71,11 +72,7 @@ class BusMonitor:
             step, ms = struct.unpack("<II", bytes(msg.data))
             self.step = step
             self.sim_time_s = ms * 1e-3
-            ns = int(msg.timestamp * 1e9)
-            self.last_tick = (ns, self.sim_time_s)
-            if ns - self._last_clock_ns >= 200_000_000:
-                self.clock.append(self.last_tick)
-                self._last_clock_ns = ns
+            self.clock.add(int(msg.timestamp * 1e9), self.sim_time_s)
             return
         try:
             _, v = codec.decode(msg.arbitration_id, bytes(msg.data))
@@ -97,17 +94,18 @@ class BusMonitor:
         self._thread.join(10)      # recv(0) never blocks: the last drain is all it waits for
         self.bus.shutdown()
 
+    @property
+    def last_tick(self):
+        """(wall time ns, sim time s) of the newest StepTick, or None."""
+        return self.clock.last
+
     def clock_rows(self):
-        """The map from wall time to simulated time: a row per 0.2 s of wall time, and the
-        run's last StepTick always. Without that last row a frame received after the last
-        sampled tick is placed at that tick's time (np.interp holds the end value): at 25x
-        real time 0.2 s of wall time is 5 simulated s, and on CI the run's last 7 s of
-        HkMode reports were placed before them, so the mode looked silent to the end
-        (cubedealps_1f, 'no HkMode for 7.9 s from t = 1192.1 s')."""
-        rows = list(self.clock)
-        if self.last_tick is not None and (not rows or rows[-1] != self.last_tick):
-            rows.append(self.last_tick)
-        return rows
+        """The map from wall time to simulated time (ClockMap), ending at the run's last
+        StepTick always. Without that last row a frame received after the last kept tick
+        is placed at that tick's time (np.interp holds the end value): on CI the run's last
+        7 s of HkMode reports were placed before them, so the mode looked silent to the
+        end (cubedealps_1f, 'no HkMode for 7.9 s from t = 1192.1 s')."""
+        return self.clock.rows()
 
     def write_clock(self, path):
         with open(path, "w") as f:

@@ -50,3 +50,38 @@ def test_an_idle_monitor_writes_no_clock_rows(tmp_path):
     mon.write_clock(path)
     with pytest.raises(records.RecordError, match="0 row"):
         records.load_clock(path)
+
+
+def test_a_held_step_is_in_the_clock_and_every_tick_is_placed_within_its_tolerance(tmp_path):
+    # The plant holding a step (fsw killed and started again): ticks in a burst, the last one
+    # sent again after 0.6 s of wall time, then the run goes on. Every tick, at its kernel
+    # receive time as another reader saw it, lands within 0.05 s of its own time.
+    mon = BusMonitor("vcan0")
+    witness = can.Bus(interface="socketcan", channel="vcan0",
+                      can_filters=[{"can_id": STEP_TICK, "can_mask": 0x7FF, "extended": False}])
+    plant = can.Bus(interface="socketcan", channel="vcan0")
+    try:
+        time.sleep(0.3)
+        for k in range(40):
+            plant.send(tick(k))
+        time.sleep(0.6)
+        plant.send(tick(39))
+        time.sleep(0.6)
+        for k in range(40, 80):
+            plant.send(tick(k))
+            time.sleep(0.002)
+        time.sleep(0.2)
+        mon.close()
+        seen = []
+        while (msg := witness.recv(0.5)) is not None:
+            step, ms = struct.unpack("<II", bytes(msg.data))
+            seen.append((msg.timestamp * 1e9, ms * 1e-3))
+    finally:
+        plant.shutdown()
+        witness.shutdown()
+    assert len(seen) == 81
+    path = tmp_path / "clock.csv"
+    mon.write_clock(path)
+    wall, sim = records.load_clock(path)
+    at, want = np.array(seen).T
+    assert np.max(np.abs(np.interp(at, wall, sim) - want)) <= 0.05 + 1e-3
