@@ -29,6 +29,7 @@ pixel_scheduler:
   pixel_power_max_w: 1000.0           # *assumed*: Eqs. 16-17 let one pixel take all of P_peak (165 W at 0.55 m, 786 W at 1.2 m)
   in_plane_mode: two_side_exact       # two_side_exact (direction exact) | single_side (nearest side at T_u/cos(delta), Eq. 1)
   delivery_tolerance: 1.0e-6          # relative error on (F, tau/s) under which a demand counts as met
+  in_plane_force_slack_n: 1.0e-4      # *assumed*: in-plane force accepted off the demand to hold yaw when only adjacent sides have propellant (a seventh of the edge-on drag at 250 km); 0 = never
 
 hexsat_attitude:
   controller_natural_frequency_rad_s: 0.05  # *assumed*: PD bandwidth; 20 deg errors stay within Eq. 17's torque at 0.55 m

@@ -16,6 +16,8 @@ constexpr double kMinImpulse = 1e-12;   // of the cycle's unit impulse: rounding
 constexpr double kBoundHit = 1e-9;      // relative: a candidate at its bound
 constexpr int kMaxExclusionRounds = 4;  // simultaneity: re-plans without a line
 constexpr Eigen::Index kPowerRow = 6;
+constexpr double kSlackCost = 100.0;    // per unit impulse of in-plane force off the target
+constexpr double kSlackTolerance = 1e-9;  // relative: a plan with more slack than another
 
 bool part_is_zero(const Eigen::Matrix<double, 6, 1>& w, int part) {
   return w.segment<3>(3 * part).isZero(0.0);
@@ -33,7 +35,8 @@ InitStatus PixelScheduler::init(const SchedulerConfig& config) {
   }
   if (config.max_simultaneous_pixels < 1 || config.max_simultaneous_pixels > kMaxFirings ||
       !std::isfinite(config.pixel_power_max_w) || !(config.pixel_power_max_w > 0.0) ||
-      !(config.delivery_tolerance > 0.0 && config.delivery_tolerance <= 0.1)) {
+      !(config.delivery_tolerance > 0.0 && config.delivery_tolerance <= 0.1) ||
+      !std::isfinite(config.in_plane_force_slack_n) || !(config.in_plane_force_slack_n >= 0.0)) {
     return InitStatus::kInvalidScheduler;
   }
   std::size_t s = 0;
@@ -128,6 +131,15 @@ LpResult PixelScheduler::solve_assembled(LpKind kind, int part, const Wrench& ta
   }
   const Eigen::Index first_extra = cols;
   if (all_rows) lp_column_[static_cast<std::size_t>(cols++)] = kSlackColumn;
+  const double force_slack = config_.in_plane_force_slack_n * cycle_s_ / (std::sqrt(2.0) * u);
+  // The slack is offered wherever the in-plane rows are: the fraction LPs then find how much
+  // of the demand the pixels can give within it, so a torque too large for the slack is
+  // scaled to what it allows, not dropped.
+  if (force_slack > 0.0 && (all_rows || part == 0)) {
+    for (int k = 0; k < kForceSlackColumns; ++k) {
+      lp_column_[static_cast<std::size_t>(cols++)] = static_cast<std::int16_t>(kForceSlackColumn - k);
+    }
+  }
   if (kind != LpKind::kMinEnergy) lp_column_[static_cast<std::size_t>(cols++)] = kAlphaColumn;
   lp_columns_ = cols;
   if (!lp_.reset(rows, cols)) return LpResult::kIterationLimit;
@@ -152,8 +164,15 @@ LpResult PixelScheduler::solve_assembled(LpKind kind, int part, const Wrench& ta
     }
   }
   for (Eigen::Index j = first_extra; j < cols; ++j) {
-    if (lp_column_[static_cast<std::size_t>(j)] == kSlackColumn) {
+    const std::int16_t code = lp_column_[static_cast<std::size_t>(j)];
+    if (code == kSlackColumn) {
       lp_.a(kPowerRow, j) = 1.0;
+    } else if (code <= kForceSlackColumn) {
+      // A x + (+-1) s = b: the firings deliver b -+ s on the F_x or F_y row.
+      const int k = kForceSlackColumn - code;
+      lp_.a(k / 2, j) = (k % 2 == 0) ? 1.0 : -1.0;
+      lp_.upper(j) = force_slack;
+      if (kind == LpKind::kMinEnergy) lp_.cost(j) = kSlackCost;
     } else {  // alpha: A x - alpha b = 0
       for (Eigen::Index r = 0; r < (all_rows ? 6 : 3); ++r) {
         lp_.a(r, j) = -target(row0 + r) / u;
@@ -196,6 +215,7 @@ void PixelScheduler::solve_cycle(const Wrench& demand, double budget, Solution* 
   out->infeasible[0] = out->infeasible[1] = false;
   out->part_fraction[0] = out->part_fraction[1] = 1.0;
   out->power_fraction = 1.0;
+  out->force_slack_n.setZero();
   out->capacity_limited = out->power_limited = out->failed = false;
   start_candidates();
 
@@ -250,6 +270,11 @@ void PixelScheduler::solve_cycle(const Wrench& demand, double budget, Solution* 
   }
   for (Eigen::Index j = 0; j < lp_columns_; ++j) {
     const std::int16_t c = lp_column_[static_cast<std::size_t>(j)];
+    if (c <= kForceSlackColumn) {  // the firings deliver target - (+-s): off by -+s
+      const int k = kForceSlackColumn - c;
+      out->force_slack_n(k / 2) += ((k % 2 == 0) ? -1.0 : 1.0) * lp_.x(j) * unit_n_s_ / cycle_s_;
+      continue;
+    }
     if (c < 0 || !(lp_.x(j) > kMinImpulse)) continue;
     out->candidates[out->count] = candidates_[static_cast<std::size_t>(c)];
     out->impulse_n_s[out->count] = lp_.x(j) * unit_n_s_;
@@ -263,7 +288,9 @@ bool PixelScheduler::worse(const Solution& a, const Solution& b) {
     if (a.infeasible[p] && !b.infeasible[p]) return true;
     if (a.part_fraction[p] < b.part_fraction[p] - kFractionTolerance) return true;
   }
-  return a.power_fraction < b.power_fraction - kFractionTolerance;
+  if (a.power_fraction < b.power_fraction - kFractionTolerance) return true;
+  // Fewer pixels never buy a plan further off the in-plane target.
+  return a.force_slack_n.norm() > b.force_slack_n.norm() * (1.0 + kSlackTolerance) + 1e-15;
 }
 
 const Schedule& PixelScheduler::schedule(const Demand& demand) {
@@ -277,6 +304,7 @@ const Schedule& PixelScheduler::schedule(const Demand& demand) {
   st.force_target_b_n = demand.force_b_n;
   st.force_delivered_b_n.setZero();
   st.torque_delivered_b_nm.setZero();
+  st.force_slack_b_n.setZero();
 
   if (!demand.force_b_n.allFinite() || !demand.torque_b_nm.allFinite() ||
       !std::isfinite(demand.power_available_w) || !(demand.power_available_w >= 0.0) ||
@@ -368,6 +396,7 @@ void PixelScheduler::finish(const Solution& sol, bool truncate) {
   st.saturated_power = sol.power_limited;
   st.saturated_simultaneous = truncate;
   st.in_plane_fraction = sol.part_fraction[0] * sol.power_fraction;
+  st.force_slack_b_n << sol.force_slack_n, 0.0;
   st.out_of_plane_fraction = sol.part_fraction[1] * sol.power_fraction;
 
   // Firings: all of them, or the largest max_simultaneous_pixels.

@@ -59,6 +59,16 @@
 //    firing's line at a time (at most 4 rounds) and keeps the plan with the fewest pixels
 //    that delivers as much; only if that is still too many are the largest firings kept
 //    (flagged, and what they deliver reported).
+//  * Yaw held on adjacent sides (in_plane_force_slack_n > 0): when the exact in-plane
+//    wrench cannot be made -- only two adjacent sides have propellant, so every firing adds
+//    force inside their 60 deg wedge and no pure tau_z exists -- the least-power LP may
+//    deliver an in-plane force off the target by up to that bound (|dF_x|, |dF_y| each at
+//    most slack / sqrt 2, so |dF| <= slack), rather than drop the torque and let yaw
+//    drift. Slack costs 100 per unit impulse against a pixel's ~1, so it is taken only
+//    where nothing exact exists (and a plan with less slack is always preferred). A
+//    torque that needs more force than the bound is scaled to what the bound allows
+//    (saturated_capacity, in_plane_fraction), never dropped whole. force_slack_b_n
+//    reports what was accepted, and demand_met is then false.
 // In every case the status carries the delivered force and torque (cycle means), computed
 // from the firings themselves; demand_met says they equal the target within
 // delivery_tolerance (relative, on (F, tau/s)).
@@ -94,6 +104,8 @@ struct SchedulerConfig {
   double pixel_power_max_w;             //!< [W] most power one pixel may take
   InPlaneMode in_plane_mode;
   double delivery_tolerance;            //!< [-] relative tolerance of demand_met, (0, 0.1]
+  double in_plane_force_slack_n;        //!< [N] in-plane force the plan may deliver off the
+                                        //!< target when nothing exact exists, >= 0 (0: never)
 };
 
 struct Demand {
@@ -125,6 +137,8 @@ struct ScheduleStatus {
                                         //!< in kTwoSideExact)
   Eigen::Vector3d force_delivered_b_n;  //!< [N] cycle mean, from the firings
   Eigen::Vector3d torque_delivered_b_nm;//!< [N m] cycle mean, from the firings
+  Eigen::Vector3d force_slack_b_n;      //!< [N] in-plane force accepted off the target
+                                        //!< (delivered - target, z = 0), |.| <= in_plane_force_slack_n
   double power_w;                //!< [W] peak = sum of the firings' powers
   double energy_j;               //!< [J] this cycle
 };
@@ -182,6 +196,7 @@ class PixelScheduler {
     bool infeasible[2];
     double part_fraction[2];
     double power_fraction;
+    Eigen::Vector2d force_slack_n;  // [N] delivered - target, in-plane, from the slack columns
     bool capacity_limited;
     bool power_limited;
     bool failed;
@@ -199,6 +214,9 @@ class PixelScheduler {
 
   static constexpr std::int16_t kSlackColumn = -1;  // LP column of the power row's slack
   static constexpr std::int16_t kAlphaColumn = -2;  // LP column of the delivered fraction
+  // LP columns of the in-plane force slack: -3 - (2 axis + (negative ? 1 : 0)), axis 0 x, 1 y.
+  static constexpr std::int16_t kForceSlackColumn = -3;
+  static constexpr int kForceSlackColumns = 4;
 
   SchedulerConfig config_{};
   PixelTable table_;

@@ -93,6 +93,7 @@ SchedulerConfig load_config(const YAML::Node& mission) {
     fail(ps + ".in_plane_mode", "must be two_side_exact or single_side, got '" + mode + "'");
   }
   c.delivery_tolerance = ranged(n, ps, "delivery_tolerance", 0.0, 0.1, true, "");
+  c.in_plane_force_slack_n = ranged(n, ps, "in_plane_force_slack_n", 0.0, 1.0, false, "N");
   return c;
 }
 

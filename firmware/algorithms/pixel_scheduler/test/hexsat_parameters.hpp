@@ -29,6 +29,7 @@ inline SchedulerConfig unconstrained_config(double side_length_m) {
   c.pixel_power_max_w = 1e4;
   c.in_plane_mode = InPlaneMode::kTwoSideExact;
   c.delivery_tolerance = 1e-9;
+  c.in_plane_force_slack_n = 0.0;
   return c;
 }
 

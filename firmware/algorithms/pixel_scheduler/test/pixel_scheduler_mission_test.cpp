@@ -30,6 +30,9 @@ TEST(PixelSchedulerMission, YamlHoldsThePhysicsMdFigures) {
   EXPECT_DOUBLE_EQ(c.spacecraft.mass_flow_per_power_kg_s_w, want.mass_flow_per_power_kg_s_w);
   EXPECT_EQ(c.in_plane_mode, InPlaneMode::kTwoSideExact);
   EXPECT_GE(c.max_simultaneous_pixels, 4u);  // a pure 3-axis torque needs 4
+  // "Small": below a fifth of the edge-on drag at 250 km (~0.7 mN, docs/physics.md section 2).
+  EXPECT_GT(c.in_plane_force_slack_n, 0.0);
+  EXPECT_LE(c.in_plane_force_slack_n, 1.4e-4);
 }
 
 // Loads the mission file with one field replaced (or removed) and returns the error.
@@ -60,6 +63,10 @@ TEST(PixelSchedulerMission, ErrorsNameTheField) {
   EXPECT_NE(error_with("pixel_scheduler", "in_plane_mode", &word).find("in_plane_mode"),
             std::string::npos);
   EXPECT_NE(error_with("spacecraft", "pixel_mass_kg", &text).find("spacecraft.pixel_mass_kg"),
+            std::string::npos);
+  const std::string negative = "-1e-4";
+  EXPECT_NE(error_with("pixel_scheduler", "in_plane_force_slack_n", &negative)
+                .find("pixel_scheduler.in_plane_force_slack_n: must be in [0, 1] N, got -0.0001"),
             std::string::npos);
   const std::string missing = error_with("spacecraft", "thrust_to_power_n_w", nullptr);
   EXPECT_NE(missing.find("spacecraft.thrust_to_power_n_w: missing"), std::string::npos) << missing;

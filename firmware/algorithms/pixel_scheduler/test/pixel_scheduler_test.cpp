@@ -269,6 +269,94 @@ TEST(PixelScheduler, InfeasibleDemandReported) {
       sched->schedule(demand(Vector3d(0, 0, 1e-4), Vector3d::Zero())).status.infeasible_out_of_plane);
 }
 
+// Only sides 3 and 4 (thrust at 0 and 60 deg) left: every edge firing pushes inside their
+// wedge, so no pure yaw torque exists.
+void keep_only_sides_3_and_4(PixelScheduler* sched) {
+  for (std::size_t l = 0; l < kEdgeLines; ++l) {
+    if (l >= 6 && l < 10) continue;
+    const Line& line = sched->table().line(l);
+    for (std::size_t i = 0; i < line.count; ++i) sched->set_pixel_fuel_kg(line.first + i, 0.0);
+  }
+}
+
+TEST(PixelScheduler, YawIsHeldOnAdjacentSidesWithinTheForceSlack) {
+  const double s = 0.55, slack = 1e-4;
+  SchedulerConfig exact = unconstrained_config(s);
+  SchedulerConfig allowed = exact;
+  allowed.in_plane_force_slack_n = slack;
+  auto without = make(exact);
+  auto with = make(allowed);
+  keep_only_sides_3_and_4(without.get());
+  keep_only_sides_3_and_4(with.get());
+  for (const double tau : {2e-6, -2e-6}) {
+    const Vector3d torque(0, 0, tau);
+    const Schedule& no = without->schedule(demand(Vector3d::Zero(), torque));
+    EXPECT_TRUE(no.status.infeasible_in_plane);  // dropped: yaw would drift
+    EXPECT_LT(no.status.torque_delivered_b_nm.norm(), 1e-15);
+    EXPECT_EQ(no.status.force_slack_b_n.norm(), 0.0);
+
+    const Schedule& yes = with->schedule(demand(Vector3d::Zero(), torque));
+    EXPECT_FALSE(yes.status.infeasible_in_plane);
+    EXPECT_FALSE(yes.status.demand_met);  // the force is off the demand, and says so
+    ASSERT_GT(yes.count, 0u);
+    EXPECT_LT(rel(yes.status.torque_delivered_b_nm, torque), 1e-9);
+    const Vector3d off = yes.status.force_slack_b_n;
+    EXPECT_GT(off.norm(), 0.0);
+    EXPECT_LE(off.norm(), slack * (1.0 + 1e-9));
+    EXPECT_EQ(off.z(), 0.0);
+    // What is reported is what the firings deliver (the target was zero force).
+    EXPECT_LT((yes.status.force_delivered_b_n - off).norm(), 1e-9 * slack);
+    // Inside the wedge of the sides left: between 0 and 60 deg.
+    const double bearing = std::atan2(off.y(), off.x());
+    EXPECT_GE(bearing, -1e-9);
+    EXPECT_LE(bearing, kPi / 3 + 1e-9);
+    for (std::size_t i = 0; i < yes.count; ++i) {
+      const std::size_t l = line_of(*with, yes.firings[i].pixel);
+      EXPECT_TRUE(l >= 6 && l < 10) << "line " << l;
+    }
+  }
+  // A torque that needs more force than the slack allows is scaled to what it allows, in
+  // its own direction, and never further off the force target than the bound.
+  const Vector3d large(0, 0, 1e-3);
+  const Schedule& big = with->schedule(demand(Vector3d::Zero(), large));
+  EXPECT_TRUE(big.status.saturated_capacity);
+  EXPECT_GT(big.status.in_plane_fraction, 0.0);
+  EXPECT_LT(big.status.in_plane_fraction, 1.0);
+  EXPECT_LT(rel(big.status.torque_delivered_b_nm, big.status.in_plane_fraction * large), 1e-6);
+  EXPECT_LE(big.status.force_slack_b_n.norm(), slack * (1.0 + 1e-9));
+  EXPECT_LT((big.status.force_delivered_b_n - big.status.force_slack_b_n).norm(), 1e-9 * slack);
+  // Twice the bound makes about twice the torque: the bound is what limits it.
+  allowed.in_plane_force_slack_n = 2 * slack;
+  auto wider = make(allowed);
+  keep_only_sides_3_and_4(wider.get());
+  const double fraction = big.status.in_plane_fraction;
+  const Schedule& twice = wider->schedule(demand(Vector3d::Zero(), large));
+  EXPECT_NEAR(twice.status.in_plane_fraction, 2 * fraction, 1e-6 * fraction);
+}
+
+TEST(PixelScheduler, TheForceSlackIsNeverTakenWhereAnExactPlanExists) {
+  // All pixels full: the same demands give the same plan with the slack allowed as without,
+  // and none of it is taken.
+  const double s = 0.55;
+  SchedulerConfig allowed = unconstrained_config(s);
+  allowed.in_plane_force_slack_n = 1e-4;
+  auto exact = make(unconstrained_config(s));
+  auto with = make(allowed);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> f(-2e-4, 2e-4), t(-2e-5, 2e-5);
+  for (int k = 0; k < 100; ++k) {
+    const Demand d = demand(Vector3d(f(rng), f(rng), f(rng)), Vector3d(t(rng), t(rng), t(rng)));
+    const Schedule& a = exact->schedule(d);
+    const double energy = a.status.energy_j;
+    const std::size_t count = a.count;
+    const Schedule& b = with->schedule(d);
+    ASSERT_TRUE(b.status.demand_met) << k;
+    EXPECT_LT(b.status.force_slack_b_n.norm(), 1e-15) << k;
+    EXPECT_NEAR(b.status.energy_j, energy, 1e-9 * energy) << k;
+    EXPECT_EQ(b.count, count) << k;
+  }
+}
+
 TEST(PixelScheduler, EvenUseAcrossSymmetricPixels) {
   // Pure z torque, cycle after cycle: the six symmetric corner pixels of the +z half-sides
   // take turns (least-used first), so their fuel stays level to within one cycle's use.
