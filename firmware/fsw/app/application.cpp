@@ -210,6 +210,7 @@ PowerTelemetry Application::power_telemetry() const noexcept {
   t.battery_valid = bus_.healthy(Sensor::kBattery);
   t.propulsion_power_w = dups_->power_available_w();
   t.owed_impulse_n_s = dups_->owed_impulse_n_s();
+  t.yaw_hold_impulse_n_s = dups_->yaw_hold_impulse_n_s();
   return t;
 }
 

@@ -190,10 +190,12 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
     const std::int32_t bits = (st.infeasible_in_plane ? 1 : 0) | (st.infeasible_out_of_plane ? 2 : 0) |
                               (st.saturated_capacity ? 4 : 0) | (st.saturated_power ? 8 : 0) |
                               (st.saturated_simultaneous ? 16 : 0) | (st.invalid_demand ? 32 : 0) |
-                              (st.solver_failed ? 64 : 0);
+                              (st.solver_failed ? 64 : 0) |
+                              (st.force_slack_b_n.squaredNorm() > 0.0 ? 128 : 0);
     events_.emit(EventId::kScheduleShortfall, bits);
   }
   shortfall_ = !st.demand_met;
+  yaw_hold_n_s_ += st.force_slack_b_n.norm() * ctx.period_s;
   if (!exhausted) {
     owed_n_s_ = std::min(owed_n_s_ + (drag_n_ - st.force_delivered_b_n.dot(v_hat_b)) * ctx.period_s, dc.max_owed_n_s);
   }

@@ -35,6 +35,9 @@
 //             the store is left to the avionics;
 //   firing    only when the interlock allows (armed AND fire-enabled): the scheduler's
 //             firings for the next cycle, one DupsFireCommand each (slot = its index).
+//             With only adjacent sides left the scheduler may hold yaw by delivering an
+//             in-plane force off the demand (pixel_scheduler.in_plane_force_slack_n):
+//             summed as yaw_hold_impulse_n_s (HkPower), bit 128 of ScheduleShortfall.
 // No attitude (never determined, or no fix for max_unaided_s) or no orbit in a pointing
 // mode: safe (kAttitudeLost). Entering a pointing mode needs both (ModeListener).
 // Exhaustion: once a second in nadir_pointing and ground_tracking the account says whether
@@ -131,6 +134,9 @@ class DupsPointingController final : public Component, public ModeListener {
   double attitude_error_rad() const noexcept { return attitude_error_rad_; }
   double drag_estimate_n() const noexcept { return drag_n_; }
   double owed_impulse_n_s() const noexcept { return owed_n_s_; }
+  //! [N s] in-plane impulse the scheduler delivered off the demand to hold yaw (its force
+  //! slack, pixel_scheduler.hpp), since boot.
+  double yaw_hold_impulse_n_s() const noexcept { return yaw_hold_n_s_; }
   //! [W] the power the scheduler was given in the last pointing cycle.
   double power_available_w() const noexcept { return power_available_w_; }
   bool tracking_target() const noexcept { return tracking_; }
@@ -180,6 +186,7 @@ class DupsPointingController final : public Component, public ModeListener {
   double attitude_error_rad_ = 0.0;
   double drag_n_ = 0.0;
   double owed_n_s_ = 0.0;
+  double yaw_hold_n_s_ = 0.0;
   double power_available_w_ = 0.0;
   bool tracking_ = false;
   double last_exhaustion_check_s_ = -1e300;

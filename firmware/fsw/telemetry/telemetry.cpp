@@ -76,6 +76,8 @@ void Housekeeping::run(const CycleContext& ctx) noexcept {
   w.battery_valid = pw.battery_valid ? 1.0 : 0.0;
   w.propulsion_power_w = clamped(pw.propulsion_power_w, 0.0, 4000.0, 1.0);
   w.owed_impulse_n_s = clamped(pw.owed_impulse_n_s, 0.0, 65.535, 0.001);
+  w.yaw_hold_impulse_n_s = clamped(pw.yaw_hold_impulse_n_s, 0.0, 1.6383, 0.0001);
+  const bool yaw_hold_held = !(pw.yaw_hold_impulse_n_s <= 1.6383);  // HkDups.saturated
   send(w);
 
   const DupsTelemetry dt = source_.dups_telemetry();
@@ -92,7 +94,7 @@ void Housekeeping::run(const CycleContext& ctx) noexcept {
   // No drag estimate yet is an unbounded endurance: the top of the range, and saturated
   // (clamped() would send a non-finite value as 0, the opposite of the truth).
   const bool unbounded = std::isinf(dt.endurance_orbits) && dt.endurance_orbits > 0.0;
-  if (unbounded) saturated = true;
+  if (unbounded || yaw_hold_held) saturated = true;
   d.endurance_orbits = unbounded ? 81.9 : field(dt.endurance_orbits, 0.0, 81.9, 0.02);
   d.best_turn_steps = std::min(std::max(dt.best_turn_steps, -2), 3);
   d.aft_side = std::min<std::uint8_t>(dt.aft_side, 5);

@@ -61,6 +61,8 @@ struct PowerTelemetry {
   bool battery_valid;         //!< BatteryStatus fresh
   double propulsion_power_w;  //!< [W] what the thruster scheduler was given
   double owed_impulse_n_s;    //!< [N s] drag impulse owed (HexSat), >= 0
+  double yaw_hold_impulse_n_s;//!< [N s] in-plane impulse accepted off the demand to hold yaw
+                              //!< (the scheduler's force slack), since boot
 };
 
 //! The DuPS's propellant account (HexSat; propellant_account.hpp) for HkDups and HkDupsSides.

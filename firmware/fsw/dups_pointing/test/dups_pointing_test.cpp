@@ -386,6 +386,48 @@ TEST(DupsPointing, ExhaustedAlongTrackAuthorityIsAModeWithoutDragDemand) {
   EXPECT_EQ(r.modes.request(fsw::Mode::kDragCompExhausted, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
 }
 
+// Yaw on two adjacent sides: with drag compensation off (the parameter at 0) the demand is a
+// pure torque, and a yaw error of 3 deg asks for one about z. Sides 3 and 4 alone push only
+// inside their 60 deg wedge: exactly, no edge pixel can make it, and yaw would drift. With
+// pixel_scheduler.in_plane_force_slack_n the edge pixels hold it, the force accepted is
+// summed in yaw_hold_impulse_n_s (HkPower).
+TEST(DupsPointing, YawIsHeldOnTwoAdjacentSidesWithinTheForceSlack) {
+  struct Flight {
+    bool edge_fired = false;
+    double yaw_hold_n_s = 0.0;
+  };
+  const auto fly = [](double slack_n) {
+    Flight out;
+    Rig r(NAN, NAN, [slack_n](fsw::DupsPointingConfig& c) {
+      c.wear_levelling.enabled = false;
+      c.scheduler.in_plane_force_slack_n = slack_n;
+    });
+    r.set("drag_compensation_scale", 0.0);
+    for (int k = 0; k < 15; ++k) r.cycle();
+    EXPECT_EQ(r.modes.request(fsw::Mode::kNadirPointing, fsw::ModeReason::kTelecommand), fsw::Refusal::kNone);
+    r.modes.arm();
+    r.modes.fire_enable();
+    empty_edge_pixels(r, [](std::size_t side) { return side != 3 && side != 4; });
+    r.q_true = r.q_true * Eigen::Quaterniond(Eigen::AngleAxisd(3.0 * kDeg, Eigen::Vector3d::UnitZ()));
+    for (int k = 0; k < 30; ++k) r.cycle();  // the estimate follows the new attitude
+    for (int k = 0; k < 20; ++k) {
+      for (const auto& f : r.cycle()) {
+        out.edge_fired |= r.dups->scheduler().table().pixel(static_cast<std::size_t>(f.pixel)).line <
+                          pixelrig::pixel_scheduler::kEdgeLines;
+      }
+    }
+    EXPECT_GT(std::abs(r.dups->torque_demand_nm().z()), 0.0);
+    out.yaw_hold_n_s = r.dups->yaw_hold_impulse_n_s();
+    return out;
+  };
+  const Flight exact = fly(0.0), held = fly(1e-4);
+  EXPECT_FALSE(exact.edge_fired);
+  EXPECT_EQ(exact.yaw_hold_n_s, 0.0);
+  EXPECT_TRUE(held.edge_fired);
+  EXPECT_GT(held.yaw_hold_n_s, 0.0);
+  EXPECT_LE(held.yaw_hold_n_s, 1e-4 * 0.1 * 65);  // at most the slack, every cycle since the sides emptied
+}
+
 TEST(DupsPointing, TheOwedImpulseIsCapped) {
   Rig r(NAN, NAN, [](fsw::DupsPointingConfig& c) { c.drag.max_owed_n_s = 0.001; });
   for (int k = 0; k < 15; ++k) r.cycle();

@@ -94,7 +94,7 @@ struct Source final : fsw::HousekeepingSource {
     return {87.654, 0.0, true, 12.7};
   }
   fsw::PowerTelemetry power_telemetry() const noexcept override {
-    return {power, 312.4, 55.55, true, 90.2, 80.0};
+    return {power, 312.4, 55.55, true, 90.2, 80.0, 0.1234};
   }
   fsw::DupsTelemetry dups_telemetry() const noexcept override {
     fsw::DupsTelemetry d{};
@@ -165,6 +165,7 @@ TEST(TelemetryHousekeeping, FramesCarryTheSourceWithSaturation) {
   EXPECT_EQ(w.battery_valid, 1);
   EXPECT_EQ(w.propulsion_power_w, 90);
   EXPECT_NEAR(w.owed_impulse_n_s, 65.535, 1e-9);  // saturated
+  EXPECT_NEAR(w.yaw_hold_impulse_n_s, 0.1234, 1e-9);
   msgs::HkDups d;
   ASSERT_EQ(port.sent[5].id, msgs::HkDups::frame_id);
   ASSERT_TRUE(d.unpack(port.sent[5].data.data(), port.sent[5].length));
@@ -195,7 +196,7 @@ TEST(TelemetryHousekeeping, HkDupsSaysWhenNothingWasClampedAndWhenNoDragIsKnownY
     fsw::ModeTelemetry mode_telemetry(const fsw::CycleContext&) const noexcept override { return {}; }
     fsw::CounterTelemetry counter_telemetry() const noexcept override { return {}; }
     fsw::PropulsionTelemetry propulsion_telemetry() const noexcept override { return {}; }
-    fsw::PowerTelemetry power_telemetry() const noexcept override { return {true, 0, 0, false, 0, 0}; }
+    fsw::PowerTelemetry power_telemetry() const noexcept override { return {true, 0, 0, false, 0, 0, yaw_hold}; }
     fsw::DupsTelemetry dups_telemetry() const noexcept override {
       fsw::DupsTelemetry d{};
       d.present = true;
@@ -208,13 +209,20 @@ TEST(TelemetryHousekeeping, HkDupsSaysWhenNothingWasClampedAndWhenNoDragIsKnownY
     }
     std::uint64_t overruns() const noexcept override { return 0; }
     double endurance = 1.5;
+    double yaw_hold = 0.0;
   };
-  for (double endurance : {1.5, std::numeric_limits<double>::infinity()}) {
+  struct Case {
+    double endurance, yaw_hold;
+  };
+  for (const Case k : {Case{1.5, 0.0}, Case{std::numeric_limits<double>::infinity(), 0.0}, Case{1.5, 1.6383},
+                       Case{1.5, 2.0}}) {
+    const double endurance = k.endurance;
     FakeTime time;
     FakePort port(&time);
     fsw::Executive exec({fsw::ClockKind::kStepped, 10.0, 8, 100, 10, 5}, port, time);
     InRange source;
     source.endurance = endurance;
+    source.yaw_hold = k.yaw_hold;
     fsw::Housekeeping hk(source, exec);
     exec.add_group("housekeeping", 10)->add(hk);
     port.queue(fsw::testing::tick(0, 0.0));
@@ -225,9 +233,14 @@ TEST(TelemetryHousekeeping, HkDupsSaysWhenNothingWasClampedAndWhenNoDragIsKnownY
     EXPECT_EQ(d.exhausted, 1);
     EXPECT_EQ(d.turns, 7);
     EXPECT_EQ(d.turning, 0);
+    msgs::HkPower w;
+    ASSERT_TRUE(w.unpack(port.sent[4].data.data(), port.sent[4].length));
+    EXPECT_NEAR(w.yaw_hold_impulse_n_s, std::min(k.yaw_hold, 1.6383), 1e-9);
     if (std::isinf(endurance)) {
       EXPECT_NEAR(d.endurance_orbits, 81.9, 1e-9);
       EXPECT_EQ(d.saturated, 1);
+    } else if (k.yaw_hold > 1.6383) {
+      EXPECT_EQ(d.saturated, 1);  // the yaw-hold impulse held at its field's top
     } else {
       EXPECT_NEAR(d.endurance_orbits, 1.5, 1e-9);
       EXPECT_EQ(d.saturated, 0);
