@@ -63,7 +63,7 @@ Application::Application(const FswConfig& config, const CommandLine& cl, const a
   hmac_.set_key(key.data(), key.size());
 
   // The parameter file: what boot found becomes events (queued for the first cycles).
-  boot_load_ = load_at_boot(cl.params_file, config.mission_name, parameters_, state_);
+  boot_load_ = load_at_boot(cl.params_file, config.mission_name, parameters_, state_, &book_);
   // Start-up only: the service thread would otherwise write over someone else's file.
   if (!boot_load_.refusal.empty()) throw std::runtime_error("--params-file " + boot_load_.refusal);
   switch (boot_load_.main) {
@@ -103,6 +103,18 @@ Application::Application(const FswConfig& config, const CommandLine& cl, const a
   if (config.dups) {
     dups_ = std::make_unique<DupsPointingController>(*config.dups, bus_, modes_, parameters_, events_, out);
     modes_.add_listener(*dups_);
+    // The propellant book: a restart keeps what was spent. Taken every kBookIntervalS: a
+    // restart loses at most that much firing, which the next DupsStatus reports correct
+    // (as PropellantMismatch events for the pixels fired meanwhile).
+    if (book_.pixels > 0) {
+      if (dups_->restore_book(book_)) {
+        events_.emit(EventId::kPropellantBookLoaded, static_cast<std::int32_t>(book_.partial()));
+      } else {
+        events_.emit(EventId::kPropellantBookRefused, static_cast<std::int32_t>(book_.pixels));
+        book_ = PropellantBook{};
+      }
+    }
+    persistence_.keep_book(*dups_, kBookIntervalS, book_);
   }
   // Frames of identifiers bus_input does not handle never take the per-cycle budget.
   std::bitset<2048> receives, known;

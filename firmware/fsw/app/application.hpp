@@ -83,6 +83,9 @@ class Application final : public HousekeepingSource, public TelecommandHandler, 
   //! Faults that say the build itself is not to be trusted: it cannot keep its deadlines, or
   //! cannot read or write its own state. Sensor, thruster, bus, propellant and input-flood
   //! faults are the spacecraft's: another build would meet them too.
+  //! [s] of cycle time between takes of the propellant book for the parameter file: 10 s
+  //! of lost firing at a restart against a write (two fsyncs) every 10 s while firing.
+  static constexpr double kBookIntervalS = 10.0;
   static constexpr std::uint8_t kTrustFaults =
       static_cast<std::uint8_t>(Fault::kOverrun) | static_cast<std::uint8_t>(Fault::kParameters);
 
@@ -116,6 +119,7 @@ class Application final : public HousekeepingSource, public TelecommandHandler, 
   EventClock event_clock_{events_};
   ParameterStore parameters_;
   PersistentState state_;
+  PropellantBook book_;  //!< the propellant book the parameter file held at boot
   BootLoad boot_load_;
   auth::HmacSha256 hmac_;
   Executive executive_;

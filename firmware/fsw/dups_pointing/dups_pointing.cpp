@@ -257,6 +257,28 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
   if (!recorded_) account_.record_cycle(nullptr, 0);
 }
 
+void DupsPointingController::write_book(PropellantBook& out) const noexcept {
+  const pixel_scheduler::PixelTable& table = scheduler_.table();
+  const double full_kg = config_.scheduler.spacecraft.pixel_mass_kg;
+  const std::size_t n = std::min(table.size(), PropellantBook::kMaxPixels);
+  out.pixels = static_cast<std::uint16_t>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const pixel_scheduler::Pixel& p = table.pixel(i);
+    out.fuel[i] = static_cast<float>(std::min(1.0, std::max(0.0, p.fuel_kg / full_kg)));
+    out.failed[i] = p.health == pixel_scheduler::PixelHealth::kFailed;
+  }
+}
+
+bool DupsPointingController::restore_book(const PropellantBook& book) noexcept {
+  if (book.pixels == 0 || book.pixels != scheduler_.table().size()) return false;
+  const double full_kg = config_.scheduler.spacecraft.pixel_mass_kg;
+  for (std::size_t i = 0; i < book.pixels; ++i) {
+    scheduler_.set_pixel_fuel_kg(i, static_cast<double>(book.fuel[i]) * full_kg);
+    if (book.failed[i]) scheduler_.set_pixel_health(i, pixel_scheduler::PixelHealth::kFailed);
+  }
+  return true;
+}
+
 PropellantSummary DupsPointingController::propellant_summary() const noexcept {
   return account_.summary(scheduler_.table(), v_hat_b_, orbit_period_s_);
 }

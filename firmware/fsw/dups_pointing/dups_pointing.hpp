@@ -67,6 +67,7 @@
 #include "hexsat_attitude.hpp"
 #include "modes.hpp"
 #include "navigation.hpp"
+#include "parameter_file.hpp"
 #include "parameters.hpp"
 #include "pixel_scheduler.hpp"
 #include "propellant_account.hpp"
@@ -116,7 +117,7 @@ struct DupsPointingConfig {
   std::size_t target_count;
 };
 
-class DupsPointingController final : public Component, public ModeListener {
+class DupsPointingController final : public Component, public ModeListener, public BookSource {
  public:
   //! Throws std::runtime_error at start-up if the scheduler or controller refuse the config.
   DupsPointingController(const DupsPointingConfig& config, const BusInput& input, ModeManager& modes,
@@ -147,6 +148,13 @@ class DupsPointingController final : public Component, public ModeListener {
   //! The account's summary at the estimated flight direction (no direction before the first
   //! pointing cycle). O(pixels): for housekeeping, not every cycle.
   PropellantSummary propellant_summary() const noexcept;
+
+  //! BookSource: every pixel's fuel (of a full pixel) and health, for the parameter file.
+  void write_book(PropellantBook& out) const noexcept override;
+  //! Start-up: the book of the parameter file becomes the scheduler's table (the account's
+  //! book), so a restart keeps what was spent. False, and nothing changed, when the book is
+  //! of another plate (its pixel count is not this table's); an empty book is no book.
+  bool restore_book(const PropellantBook& book) noexcept;
 
  private:
   //! The cycle's clock in the frames both steps need, computed once per cycle.

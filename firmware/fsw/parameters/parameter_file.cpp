@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <bitset>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -71,6 +72,20 @@ std::uint32_t crc32(const char* data, std::size_t size) noexcept {
   return ~crc;
 }
 
+std::size_t PropellantBook::partial() const noexcept {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < pixels && i < kMaxPixels; ++i) n += (fuel[i] < 1.0f || failed[i]) ? 1 : 0;
+  return n;
+}
+
+bool PropellantBook::same_as(const PropellantBook& o) const noexcept {
+  if (pixels != o.pixels) return false;
+  for (std::size_t i = 0; i < pixels && i < kMaxPixels; ++i) {
+    if (fuel[i] != o.fuel[i] || failed[i] != o.failed[i]) return false;
+  }
+  return true;
+}
+
 void take_snapshot(const ParameterStore& store, const PersistentState& state, ParameterSnapshot& out) noexcept {
   out.state = state;
   out.count = 0;
@@ -98,10 +113,18 @@ std::size_t format_parameter_file(const ParameterSnapshot& s, const char* missio
     return true;
   };
   put("%s", kHeaderComment);
-  put("format 1\nmission %s\ntc_sequence %" PRIu32 "\nhall_deorbit %d\n", mission, s.state.tc_sequence,
+  put("format 2\nmission %s\ntc_sequence %" PRIu32 "\nhall_deorbit %d\n", mission, s.state.tc_sequence,
       s.state.hall_deorbit ? 1 : 0);
   for (std::size_t i = 0; i < s.count; ++i) {
     put("param %u %s %.17g\n", static_cast<unsigned>(s.ids[i]), s.names[i], s.values[i]);
+  }
+  if (s.book.pixels > 0) {
+    put("book %u %zu\n", static_cast<unsigned>(s.book.pixels), s.book.partial());
+    for (std::size_t i = 0; i < s.book.pixels && i < PropellantBook::kMaxPixels; ++i) {
+      if (s.book.fuel[i] < 1.0f || s.book.failed[i]) {
+        put("pixel %zu %.9g %d\n", i, static_cast<double>(s.book.fuel[i]), s.book.failed[i] ? 1 : 0);
+      }
+    }
   }
   put("end %zu\n", s.count);
   if (used >= size) return 0;
@@ -145,6 +168,9 @@ LoadResult parse_parameter_file(const std::string& text, const std::string& miss
   std::string line;
   bool have_format = false, have_mission = false, have_sequence = false, have_deorbit = false, have_end = false;
   std::size_t params = 0;
+  bool have_book = false;
+  std::size_t book_lines = 0, pixel_lines = 0;
+  std::bitset<PropellantBook::kMaxPixels> seen;
   while (std::getline(lines, line)) {
     if (line.empty() || line[0] == '#') continue;
     if (have_end) {
@@ -157,9 +183,9 @@ LoadResult parse_parameter_file(const std::string& text, const std::string& miss
     f >> key;
     if (key == "format") {
       int v = 0;
-      if (!(f >> v) || v != 1) {
+      if (!(f >> v) || (v != 1 && v != 2)) {
         r.status = LoadStatus::kBadHeader;
-        r.detail = "format is not 1";
+        r.detail = "format is not 1 or 2";
         return r;
       }
       have_format = true;
@@ -214,7 +240,43 @@ LoadResult parse_parameter_file(const std::string& text, const std::string& miss
       }
       r.values.emplace_back(static_cast<std::uint16_t>(id), v);
       ++params;
+    } else if (key == "book") {
+      unsigned long pixels = 0;
+      if (have_book || !(f >> pixels >> book_lines) || pixels == 0 || pixels > PropellantBook::kMaxPixels ||
+          book_lines > pixels) {
+        r.status = LoadStatus::kMalformed;
+        r.detail = "book line '" + line + "' (one, with 1.." + std::to_string(PropellantBook::kMaxPixels) +
+                   " pixels and at most that many pixel lines)";
+        return r;
+      }
+      r.book.pixels = static_cast<std::uint16_t>(pixels);
+      r.book.fuel.fill(1.0f);
+      have_book = true;
+    } else if (key == "pixel") {
+      unsigned long pixel = 0;
+      std::string fuel_text;
+      int failed = -1;
+      char* end = nullptr;
+      const bool read = have_book && static_cast<bool>(f >> pixel >> fuel_text >> failed);
+      const double fuel = read ? std::strtod(fuel_text.c_str(), &end) : -1.0;
+      if (!read || pixel >= r.book.pixels || seen[pixel] || end == fuel_text.c_str() || *end != '\0' ||
+          !(fuel >= 0.0 && fuel <= 1.0) || (failed != 0 && failed != 1)) {
+        r.status = LoadStatus::kMalformed;
+        r.detail = "pixel line '" + line + "' (after the book line; a pixel of the book, once, fuel in [0, 1], "
+                   "failed 0 or 1)";
+        return r;
+      }
+      seen.set(pixel);
+      r.book.fuel[pixel] = static_cast<float>(fuel);
+      r.book.failed[pixel] = failed == 1;
+      ++pixel_lines;
     } else if (key == "end") {
+      if (have_book && pixel_lines != book_lines) {
+        r.status = LoadStatus::kMalformed;
+        r.detail = "the book announces " + std::to_string(book_lines) + " pixel lines, " +
+                   std::to_string(pixel_lines) + " follow";
+        return r;
+      }
       std::size_t n = 0;
       if (!(f >> n) || n != params) {
         r.status = LoadStatus::kMalformed;
@@ -276,10 +338,11 @@ std::string foreign_parameter_file(const std::string& path, const std::string& m
 }
 
 BootLoad load_at_boot(const std::string& path, const std::string& mission, ParameterStore& store,
-                      PersistentState& state) {
+                      PersistentState& state, PropellantBook* book) {
   BootLoad b;
   store.reset_to_defaults();
   state = PersistentState{};
+  if (book) *book = PropellantBook{};
   b.refusal = foreign_parameter_file(path, mission);
   if (!b.refusal.empty()) {
     b.main = LoadStatus::kForeign;
@@ -293,6 +356,7 @@ BootLoad load_at_boot(const std::string& path, const std::string& mission, Param
     for (const auto& [id, v] : main.values) store.set(id, v);
     b.loaded = main.values.size();
     state = main.state;
+    if (book) *book = main.book;
     return b;
   }
   // The backup, if intact, in full: the defaults would throw tuned values away, and the
@@ -304,6 +368,7 @@ BootLoad load_at_boot(const std::string& path, const std::string& mission, Param
     b.loaded = backup.values.size();
     b.loaded_from_backup = true;
     state = backup.state;
+    if (book) *book = backup.book;
     b.sequence_from_backup = true;
   } else if (main.status != LoadStatus::kMissing) {
     b.sequence_lost = true;
@@ -343,14 +408,29 @@ ParameterPersistence::ParameterPersistence(const ParameterStore& store, const Pe
       mission_(std::move(mission)),
       events_(events) {}
 
-void ParameterPersistence::run(const CycleContext&) noexcept {
+void ParameterPersistence::keep_book(const BookSource& source, double interval_s,
+                                     const PropellantBook& start) noexcept {
+  book_source_ = &source;
+  book_interval_s_ = interval_s > 0.0 ? interval_s : 1.0;
+  book_now_ = start;
+  handed_book_ = start;
+}
+
+void ParameterPersistence::run(const CycleContext& ctx) noexcept {
   const std::uint64_t failures = failures_.load(std::memory_order_relaxed);
   if (failures != reported_failures_) {
     reported_failures_ = failures;
     events_.emit(EventId::kParametersWriteFailed, last_errno_.load(std::memory_order_relaxed));
   }
-  if (handed_any_ && store_.generation() == handed_generation_ && state_ == handed_state_) return;
+  if (book_source_ && (!book_taken_ || ctx.time_s - book_taken_s_ >= book_interval_s_)) {
+    book_source_->write_book(book_now_);
+    book_taken_ = true;
+    book_taken_s_ = ctx.time_s;
+    book_dirty_ = !book_now_.same_as(handed_book_);
+  }
+  if (handed_any_ && store_.generation() == handed_generation_ && state_ == handed_state_ && !book_dirty_) return;
   take_snapshot(store_, state_, staging_);
+  staging_.book = book_now_;
   std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
   if (!lock.owns_lock()) return;  // the service thread is copying: next cycle
   mailbox_ = staging_;
@@ -358,6 +438,8 @@ void ParameterPersistence::run(const CycleContext&) noexcept {
   handed_any_ = true;
   handed_generation_ = store_.generation();
   handed_state_ = state_;
+  handed_book_ = book_now_;
+  book_dirty_ = false;
 }
 
 bool ParameterPersistence::pending() noexcept {

@@ -3,17 +3,20 @@
 // The file (--params-file PATH) is text, written only by fsw:
 //
 //   # pixelrig fsw parameter file: written by fsw, checked by its crc32; do not edit
-//   format 1
-//   mission pogsat
+//   format 2
+//   mission hexsat
 //   tc_sequence 61234567          <- last accepted telecommand sequence (replay protection)
 //   hall_deorbit 0                <- POGSat: phase 3 commanded
 //   param 3 detumble_exit_rate_rad_s 0.0087266462599716477
 //   ...
+//   book 1088 2                   <- HexSat: the DuPS's pixels, and how many lines follow:
+//   pixel 17 0.487230003 0        <-   pixel, fuel (of a full pixel), failed (0/1), for
+//   pixel 18 0 1                  <-   every pixel not full and healthy
 //   end 9                         <- number of param lines
 //   crc32 8d1f2a3b                <- CRC-32 (IEEE) of every byte before this line
 //
 // Only persistent parameters are written (replay_input is not). Values round-trip exactly
-// (%.17g). Writing is atomic: PATH.tmp is written, fsync'ed and renamed over PATH, then the
+// (%.17g; the book's fuel, a float, %.9g). A format 1 file (no book) still loads. Writing is atomic: PATH.tmp is written, fsync'ed and renamed over PATH, then the
 // directory is fsync'ed; the same content then goes to PATH.bak the same way. A crash leaves
 // either the old or the new file, never a mix.
 //
@@ -33,10 +36,14 @@
 // Who writes: ParameterPersistence runs in the executive's background slot. When the
 // parameters or the state changed it copies them into a mailbox under a mutex it only
 // try_locks (the cycle never waits); fsw's service thread takes the mailbox and writes.
+// The propellant book changes every cycle the DuPS fires, so it is taken from its
+// BookSource only every book interval, and a changed book is handed over then: a restart
+// loses at most that much of the book (the plant's DupsStatus reports correct it).
 #pragma once
 
 #include <array>
 #include <atomic>
+#include <bitset>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -59,8 +66,31 @@ struct PersistentState {
   bool operator!=(const PersistentState& o) const noexcept { return !(*this == o); }
 };
 
+//! HexSat: the DuPS pixels' propellant as fsw books it (the pixel scheduler's table,
+//! propellant_account.hpp), kept so that a restarted fsw does not take a spent plate for a
+//! full one -- and every DupsStatus report after the restart for a mismatch.
+struct PropellantBook {
+  static constexpr std::size_t kMaxPixels = 4096;  //!< pixel_layout.hpp's default capacity
+  std::uint16_t pixels = 0;                        //!< pixels in the table; 0: no book
+  std::array<float, kMaxPixels> fuel{};            //!< [-] of a full pixel, in [0, 1]
+  std::bitset<kMaxPixels> failed;
+  //! Pixels not full or failed (the file's pixel lines).
+  std::size_t partial() const noexcept;
+  bool same_as(const PropellantBook& o) const noexcept;
+};
+
+//! Who keeps a book (the HexSat's pointing controller): fills it on the cycle side.
+class BookSource {
+ public:
+  virtual void write_book(PropellantBook& out) const noexcept = 0;
+
+ protected:
+  ~BookSource() = default;
+};
+
 struct ParameterSnapshot {
   PersistentState state;
+  PropellantBook book;
   std::size_t count = 0;
   std::array<std::uint16_t, ParameterStore::kMaxParameters> ids{};
   std::array<const char*, ParameterStore::kMaxParameters> names{};  //!< into the store's table: it must outlive the snapshot
@@ -93,6 +123,7 @@ const char* describe(LoadStatus s) noexcept;
 struct LoadResult {
   LoadStatus status = LoadStatus::kMissing;
   PersistentState state;
+  PropellantBook book;
   std::vector<std::pair<std::uint16_t, double>> values;
   std::string detail;  //!< what was wrong, for the log
 };
@@ -117,10 +148,10 @@ struct BootLoad {
 //! (they are its parameter files, possibly damaged, or absent).
 std::string foreign_parameter_file(const std::string& path, const std::string& mission);
 
-//! Boot: applies PATH (or PATH.bak, or defaults) to store and state as described above.
-//! With a refusal set, store and state are the defaults and nothing must be written.
+//! Boot: applies PATH (or PATH.bak, or defaults) to store, state and book (if given) as
+//! described above. With a refusal set, all are the defaults and nothing must be written.
 BootLoad load_at_boot(const std::string& path, const std::string& mission, ParameterStore& store,
-                      PersistentState& state);
+                      PersistentState& state, PropellantBook* book = nullptr);
 
 //! Atomic replace of path: path.tmp written, fsync, rename, fsync of the directory.
 //! 0 on success, else errno.
@@ -134,6 +165,10 @@ class ParameterPersistence final : public Component {
   //! Background slot of the cycle: hands a changed snapshot over (try_lock, no I/O) and
   //! reports write failures of the service thread as events.
   void run(const CycleContext& ctx) noexcept override;
+  //! Start-up: the book is taken from source every interval_s of cycle time (> 0) and
+  //! persisted with the rest when it changed. start: the book loaded at boot (it is on
+  //! disk already, so an unchanged book is not written again).
+  void keep_book(const BookSource& source, double interval_s, const PropellantBook& start) noexcept;
 
   //! Service thread: writes the pending snapshot, if any. True if something was written.
   bool service() noexcept;
@@ -156,6 +191,13 @@ class ParameterPersistence final : public Component {
   PersistentState handed_state_;
   std::uint64_t reported_failures_ = 0;
   ParameterSnapshot staging_;
+  const BookSource* book_source_ = nullptr;
+  double book_interval_s_ = 0.0;
+  double book_taken_s_ = 0.0;
+  bool book_taken_ = false;
+  bool book_dirty_ = false;
+  PropellantBook book_now_;
+  PropellantBook handed_book_;
 
   // Shared
   std::mutex mutex_;
@@ -167,7 +209,7 @@ class ParameterPersistence final : public Component {
 
   // Service-thread side
   ParameterSnapshot writing_;
-  std::array<char, 16384> text_{};
+  std::array<char, 131072> text_{};  // a full book of 4096 partial pixels is ~100 kB
 };
 
 }  // namespace pixelrig::fsw

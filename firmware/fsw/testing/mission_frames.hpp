@@ -61,6 +61,7 @@ struct StepInputs {
   double array_power_w = 150.0;
   double altitude_m = 500e3;
   std::size_t dups_status_frames = 9;  //!< HexSat: 8 fired + 1 rotating
+  double dups_fuel_pct = 99.0;         //!< HexSat: the fuel every DupsStatus reports
 };
 
 //! The plant's frames of step k (t = 0.1 k), then its StepTick.
@@ -128,7 +129,7 @@ inline std::vector<Frame> plant_step(const std::string& mission, std::uint32_t k
     for (std::size_t i = 0; i < in.dups_status_frames; ++i) {
       msgs::DupsStatus d;
       d.pixel = static_cast<double>((k * 7 + i * 13) % 500);
-      d.fuel_pct = 99.0;
+      d.fuel_pct = in.dups_fuel_pct;
       d.health = 0;
       d.counter = static_cast<double>((k * in.dups_status_frames + i) % 256);
       out.push_back(make_frame(d));

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Seeds for fuzz_parameter_file (tests/fuzz/targets/parameter_file): parameter files as
 fsw writes them (parameter_file.cpp's format_parameter_file: header comment, format,
-mission, tc_sequence, hall_deorbit, the persistent params at %.17g, end, crc32) for every
-mission, through the parser and through load_at_boot with a backup; plus damaged ones:
-truncated, another mission's, a foreign file, bad values, unknown ids, content after end.
+mission, tc_sequence, hall_deorbit, the persistent params at %.17g, HexSat's propellant
+book, end, crc32) for every mission, through the parser and through load_at_boot with a
+backup; format 1 as fsw wrote it before the book; plus damaged ones: truncated, another
+mission's, a foreign file, bad values, unknown ids, content after end, bad book lines.
 
 Input format (see the harness): [flags][split][text]; flags bits 0-1 mission index
 (cubedealps, hexsat, pogsat), bit 2 the harness appends the crc32 line, bit 3 boot mode
@@ -26,12 +27,19 @@ def table():
     return yaml.safe_load((ROOT / "config" / "fsw" / "parameters.yaml").read_text())["parameters"]
 
 
-def body(mission, sequence=0, deorbit=0, values=None, extra=""):
+# HexSat's book: 1088 pixels at s = 0.55 m; pixel 3 half full, 7 spent and failed.
+BOOK = "book 1088 2\npixel 3 0.5 0\npixel 7 0 1\n"
+
+
+def body(mission, sequence=0, deorbit=0, values=None, extra="", book=None, version=2):
     params = [p for p in table() if p.get("persistent")]
-    lines = [HEADER, f"format 1\nmission {mission}\ntc_sequence {sequence}\nhall_deorbit {deorbit}\n"]
+    lines = [HEADER, f"format {version}\nmission {mission}\ntc_sequence {sequence}\nhall_deorbit {deorbit}\n"]
     for p in params:
         v = (values or {}).get(p["name"], p["default"])
         lines.append("param %u %s %.17g\n" % (p["id"], p["name"], float(v)))
+    if book is None:
+        book = BOOK if mission == "hexsat" and version == 2 else ""
+    lines.append(book)
     lines.append(f"end {len(params)}\n{extra}")
     return "".join(lines)
 
@@ -44,7 +52,7 @@ def aligned(text):
     """text signed, padded first with a comment line (inside the CRC) to a multiple of 16
     bytes, so that the boot split can end PATH exactly at its crc32 line."""
     for k in range(16):
-        padded = text.replace("format 1\n", "#" + "." * k + "\nformat 1\n", 1)
+        padded = text.replace("format 2\n", "#" + "." * k + "\nformat 2\n", 1)
         if len(signed(padded)) % 16 == 0:
             return signed(padded)
     raise AssertionError("no padding found")
@@ -77,7 +85,13 @@ def main():
     seeds["boot-other-missions-backup"] = seed(BOOT | MAIN | BACKUP, "cubedealps", signed(body("pogsat")), split=0)
     seeds["truncated"] = seed(PARSE, "cubedealps", signed(body("cubedealps"))[:-5])
     seeds["other-mission"] = seed(PARSE, "hexsat", signed(body("pogsat")))
-    seeds["format-line-only"] = seed(FIX_CRC, "pogsat", "format 1\nmission pogsat\ntc_sequence 1\nhall_deorbit 0\nend 0\n")
+    seeds["format-line-only"] = seed(FIX_CRC, "pogsat", "format 2\nmission pogsat\ntc_sequence 1\nhall_deorbit 0\nend 0\n")
+    seeds["format-1-before-the-book"] = seed(PARSE, "hexsat", signed(body("hexsat", 12, version=1)))
+    seeds["book-pixel-outside"] = seed(FIX_CRC, "hexsat", body("hexsat", book="book 10 1\npixel 10 0.5 0\n"))
+    seeds["book-fuel-above-full"] = seed(FIX_CRC, "hexsat", body("hexsat", book="book 10 1\npixel 2 1.5 0\n"))
+    seeds["book-pixel-twice"] = seed(FIX_CRC, "hexsat", body("hexsat", book="book 10 2\npixel 2 0.5 0\npixel 2 0 1\n"))
+    seeds["book-count-short"] = seed(FIX_CRC, "hexsat", body("hexsat", book="book 10 3\npixel 2 0.5 0\n"))
+    seeds["book-too-large"] = seed(FIX_CRC, "hexsat", body("hexsat", book="book 5000 0\n"))
     first = next(p for p in t if p.get("persistent"))
     seeds["value-out-of-range"] = seed(FIX_CRC, "cubedealps", body("cubedealps", values={first["name"]: first.get("max", 1) * 2 + 1}))
     seeds["value-nan"] = seed(FIX_CRC, "cubedealps", body("cubedealps").replace(

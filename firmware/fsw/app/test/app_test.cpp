@@ -308,3 +308,52 @@ TEST(AppBuildInfo, NoConfirmationWhileATrustFaultIsLatched) {
   EXPECT_EQ(confirmed, 1u);
   EXPECT_EQ(file_text(path), "0\n");
 }
+
+// The propellant book survives a restart: what the DupsStatus reports made of the book is
+// in the parameter file within kBookIntervalS, a new fsw starts from it (PropellantBookLoaded)
+// and the same reports then agree with it -- where an fsw that forgot would take every one
+// of them for a mismatch. A book of another plate is refused and the table starts full.
+TEST(AppPropellantBook, AHexSatRestartKeepsWhatWasSpent) {
+  const std::string params = temp_params();
+  const double full_kg = fsw::testing::mission_config("hexsat").dups->scheduler.spacecraft.pixel_mass_kg;
+  const std::size_t steps = 120;  // past one book interval at 10 Hz
+  std::size_t mismatches_first = 0;
+  {
+    Harness h("hexsat", params);
+    h.inputs.dups_fuel_pct = 90.0;
+    for (std::size_t k = 0; k < steps; ++k) mismatches_first += events_named(h.run_step(), fsw::EventId::kPropellantMismatch);
+    while (h.app->service_once()) {
+    }
+    EXPECT_GE(h.app->persistence().writes(), 1u);
+    EXPECT_NEAR(h.app->dups()->scheduler().table().pixel(13).fuel_kg, 0.90 * full_kg, 1e-12);
+  }
+  EXPECT_GT(mismatches_first, 10u) << "the reports (90 %) disagree with a full book";
+  std::ifstream file(params);
+  std::stringstream text;
+  text << file.rdbuf();
+  EXPECT_NE(text.str().find("\npixel 13 0.899999976 0\n"), std::string::npos) << text.str().substr(0, 400);
+  Harness again("hexsat", params);
+  again.inputs.dups_fuel_pct = 90.0;
+  EXPECT_EQ(again.app->boot_load().main, fsw::LoadStatus::kOk);
+  const auto& table = again.app->dups()->scheduler().table();
+  EXPECT_NEAR(table.pixel(13).fuel_kg, 0.90 * full_kg, 1e-7 * full_kg);  // a float of a full pixel
+  std::size_t loaded = 0, mismatches_again = 0;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const std::vector<fsw::Frame> sent = again.run_step();
+    loaded += events_named(sent, fsw::EventId::kPropellantBookLoaded);
+    mismatches_again += events_named(sent, fsw::EventId::kPropellantMismatch);
+  }
+  EXPECT_EQ(loaded, 1u);
+  EXPECT_EQ(mismatches_again, 0u);
+
+  // Another plate's book (10 pixels): refused, the table full.
+  const std::string other = temp_params();
+  std::string body = "format 2\nmission hexsat\ntc_sequence 0\nhall_deorbit 0\nbook 10 1\npixel 3 0.5 0\nend 0\n";
+  char crc[32];
+  std::snprintf(crc, sizeof crc, "crc32 %08x\n", fsw::crc32(body.data(), body.size()));
+  std::ofstream(other) << body << crc;
+  Harness refused("hexsat", other);
+  EXPECT_EQ(refused.app->boot_load().main, fsw::LoadStatus::kOk);
+  EXPECT_EQ(refused.app->dups()->scheduler().table().pixel(3).fuel_kg, full_kg);
+  EXPECT_EQ(events_named(refused.run_step(), fsw::EventId::kPropellantBookRefused), 1u);
+}

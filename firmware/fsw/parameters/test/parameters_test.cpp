@@ -181,7 +181,7 @@ TEST(ParametersFile, CorruptionFallsBackToDefaultsAndTheBackupSequence) {
   };
   fsw::ParameterStore fresh(table());
   EXPECT_EQ(fsw::parse_parameter_file(good, "pogsat", fresh).status, fsw::LoadStatus::kWrongMission);
-  EXPECT_EQ(fsw::parse_parameter_file(with_crc("format 2\nmission cubedealps\n"), "cubedealps", fresh).status,
+  EXPECT_EQ(fsw::parse_parameter_file(with_crc("format 3\nmission cubedealps\n"), "cubedealps", fresh).status,
             fsw::LoadStatus::kBadHeader);
   EXPECT_EQ(fsw::parse_parameter_file(with_crc("format 1\nmission cubedealps\ntc_sequence 1\nhall_deorbit 0\n"
                                                "param 1 sn_firing 500\nend 1\n"),
@@ -368,4 +368,164 @@ TEST(ParametersPersistence, CycleHandsOverServiceThreadWrites) {
   bool reported = false;
   while (events.pop(e)) reported |= e.id == fsw::EventId::kParametersWriteFailed;
   EXPECT_TRUE(reported);
+}
+
+namespace {
+//! A book of n pixels: pixel 3 half full, 7 empty and failed, n - 1 a third, the rest full.
+fsw::PropellantBook sample_book(std::uint16_t n) {
+  fsw::PropellantBook b;
+  b.pixels = n;
+  b.fuel.fill(1.0f);
+  b.fuel[3] = 0.5f;
+  b.fuel[7] = 0.0f;
+  b.failed[7] = true;
+  b.fuel[n - 1] = 1.0f / 3.0f;
+  return b;
+}
+
+std::string formatted(const fsw::ParameterSnapshot& snap, std::vector<char>& buf) {
+  const std::size_t n = fsw::format_parameter_file(snap, "hexsat", buf.data(), buf.size());
+  return std::string(buf.data(), n);
+}
+
+std::string with_checksum(std::string body) {
+  char line[32];
+  std::snprintf(line, sizeof line, "crc32 %08x\n", fsw::crc32(body.data(), body.size()));
+  return body + line;
+}
+}  // namespace
+
+// The propellant book (format 2): only pixels not full and healthy are written, every
+// value comes back bit-exact, and a format 1 file (no book) still loads.
+TEST(ParametersFile, ThePropellantBookRoundTripsAndFormat1StillLoads) {
+  fsw::ParameterStore s(table());
+  fsw::ParameterSnapshot snap;
+  fsw::take_snapshot(s, fsw::PersistentState{7u, false}, snap);
+  snap.book = sample_book(1088);
+  std::vector<char> buf(8192);
+  const std::string text = formatted(snap, buf);
+  ASSERT_FALSE(text.empty());
+  EXPECT_NE(text.find("format 2\n"), std::string::npos);
+  EXPECT_NE(text.find("book 1088 3\n"), std::string::npos);
+  EXPECT_NE(text.find("pixel 7 0 1\n"), std::string::npos);
+  fsw::ParameterStore fresh(table());
+  const fsw::LoadResult r = fsw::parse_parameter_file(text, "hexsat", fresh);
+  ASSERT_EQ(r.status, fsw::LoadStatus::kOk) << r.detail;
+  EXPECT_TRUE(r.book.same_as(snap.book));
+  EXPECT_EQ(r.book.fuel[1087], 1.0f / 3.0f);  // bit-exact through %.9g
+  EXPECT_TRUE(r.book.failed[7]);
+  EXPECT_FALSE(r.book.failed[3]);
+  EXPECT_EQ(r.book.partial(), 3u);
+  // No DuPS: no book line at all.
+  snap.book = fsw::PropellantBook{};
+  EXPECT_EQ(formatted(snap, buf).find("book"), std::string::npos);
+  // A file of format 1, as fsw wrote before the book: loads, with no book.
+  const std::string old = with_checksum("format 1\nmission hexsat\ntc_sequence 9\nhall_deorbit 0\nend 0\n");
+  const fsw::LoadResult o = fsw::parse_parameter_file(old, "hexsat", fresh);
+  ASSERT_EQ(o.status, fsw::LoadStatus::kOk) << o.detail;
+  EXPECT_EQ(o.state.tc_sequence, 9u);
+  EXPECT_EQ(o.book.pixels, 0u);
+}
+
+TEST(ParametersFile, AFullBookOfPartialPixelsFitsTheWriterBuffer) {
+  // The writer's buffer (ParameterPersistence, 128 kB) holds the largest book: every one of
+  // 4096 pixels partial, at the longest value.
+  fsw::ParameterStore s(table());
+  fsw::ParameterSnapshot snap;
+  fsw::take_snapshot(s, fsw::PersistentState{}, snap);
+  snap.book.pixels = static_cast<std::uint16_t>(fsw::PropellantBook::kMaxPixels);
+  snap.book.fuel.fill(0.123456791f);
+  snap.book.failed.set();
+  std::vector<char> buf(131072);
+  const std::string text = formatted(snap, buf);
+  ASSERT_FALSE(text.empty());
+  EXPECT_GT(text.size(), 90000u);
+  fsw::ParameterStore fresh(table());
+  const fsw::LoadResult r = fsw::parse_parameter_file(text, "hexsat", fresh);
+  ASSERT_EQ(r.status, fsw::LoadStatus::kOk) << r.detail;
+  EXPECT_TRUE(r.book.same_as(snap.book));
+}
+
+TEST(ParametersFile, ABadBookLineIsMalformedAndNamed) {
+  fsw::ParameterStore fresh(table());
+  const std::string head = "format 2\nmission hexsat\ntc_sequence 1\nhall_deorbit 0\n";
+  const std::pair<const char*, const char*> cases[] = {
+      {"book 10 1\npixel 10 0.5 0\n", "pixel line 'pixel 10 0.5 0'"},     // not a pixel of the book
+      {"book 10 1\npixel 2 1.5 0\n", "pixel line 'pixel 2 1.5 0'"},       // fuel above full
+      {"book 10 1\npixel 2 -0 2\n", "pixel line 'pixel 2 -0 2'"},         // failed not 0/1
+      {"book 10 2\npixel 2 0.5 0\npixel 2 0.5 0\n", "pixel line 'pixel 2 0.5 0'"},  // twice
+      {"pixel 2 0.5 0\n", "pixel line 'pixel 2 0.5 0'"},                  // before any book
+      {"book 10 2\npixel 2 0.5 0\n", "announces 2 pixel lines, 1 follow"},
+      {"book 0 0\n", "book line 'book 0 0'"},
+      {"book 5000 0\n", "book line 'book 5000 0'"},
+      {"book 10 0\nbook 10 0\n", "book line 'book 10 0'"},               // two books
+  };
+  for (const auto& [body, named] : cases) {
+    const fsw::LoadResult r = fsw::parse_parameter_file(with_checksum(head + body + "end 0\n"), "hexsat", fresh);
+    EXPECT_EQ(r.status, fsw::LoadStatus::kMalformed) << body;
+    EXPECT_NE(r.detail.find(named), std::string::npos) << body << " -> " << r.detail;
+  }
+}
+
+namespace {
+struct Book final : fsw::BookSource {
+  void write_book(fsw::PropellantBook& out) const noexcept override {
+    ++takes;
+    out = book;
+  }
+  fsw::PropellantBook book = sample_book(100);
+  mutable int takes = 0;
+};
+}  // namespace
+
+// The book changes every firing cycle: it is taken every interval of cycle time only, and
+// written when it changed; load_at_boot gives it back.
+TEST(ParametersPersistence, TheBookIsTakenEveryIntervalAndWrittenWhenChanged) {
+  const std::string dir = temp_dir();
+  fsw::ParameterStore s(table());
+  fsw::PersistentState st{};
+  fsw::EventQueue events;
+  fsw::ParameterPersistence p(s, st, dir + "/fsw.params", "hexsat", events);
+  Book source;
+  p.keep_book(source, 10.0, fsw::PropellantBook{});
+  fsw::CycleContext ctx{};
+  p.run(ctx);
+  EXPECT_EQ(source.takes, 1);
+  EXPECT_TRUE(p.service());
+  source.book.fuel[5] = 0.25f;
+  for (int k = 1; k < 100; ++k) {  // 9.9 s at 10 Hz: not yet
+    ctx.time_s = 0.1 * k;
+    p.run(ctx);
+  }
+  EXPECT_EQ(source.takes, 1);
+  EXPECT_FALSE(p.service());
+  ctx.time_s = 10.0;
+  {
+    pixelrig::testing::HeapGuard guard;
+    p.run(ctx);
+    EXPECT_EQ(guard.allocations(), 0u);
+  }
+  EXPECT_EQ(source.takes, 2);
+  EXPECT_TRUE(p.service());
+  ctx.time_s = 20.0;  // taken again, unchanged: nothing written
+  p.run(ctx);
+  EXPECT_EQ(source.takes, 3);
+  EXPECT_FALSE(p.service());
+  EXPECT_EQ(p.writes(), 2u);
+  fsw::ParameterStore again(table());
+  fsw::PersistentState loaded_state;
+  fsw::PropellantBook loaded;
+  const fsw::BootLoad b = fsw::load_at_boot(dir + "/fsw.params", "hexsat", again, loaded_state, &loaded);
+  ASSERT_EQ(b.main, fsw::LoadStatus::kOk) << b.detail;
+  EXPECT_TRUE(loaded.same_as(source.book));
+  EXPECT_EQ(loaded.fuel[5], 0.25f);
+  // Started from the book on disk, an unchanged book is not written again.
+  fsw::ParameterPersistence restarted(s, st, dir + "/fsw.params", "hexsat", events);
+  restarted.keep_book(source, 10.0, loaded);
+  ctx.time_s = 0.0;
+  restarted.run(ctx);   // the first hand-over of a boot always goes (the state with it)
+  EXPECT_TRUE(restarted.service());
+  ctx.time_s = 10.0;
+  restarted.run(ctx);
+  EXPECT_FALSE(restarted.service());
 }

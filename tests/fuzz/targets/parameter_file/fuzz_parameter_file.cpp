@@ -18,7 +18,8 @@
 //   - parse: a file that loads (kOk) holds only known parameters, each finite and inside
 //     its range (ParameterStore::check), and its values and state survive a round trip:
 //     applied to a store, written by format_parameter_file() and parsed again, the result
-//     loads with the same persistent values and the same state;
+//     loads with the same persistent values, the same state and the same propellant book
+//     (every pixel of it inside the book, its fuel in [0, 1]);
 //   - a file the parser accepts has a crc32 line whose value matches the bytes before it;
 //   - boot: the store's values are all in range afterwards; a refusal (kForeign) leaves the
 //     defaults and the default state; sequence_lost only when the main file existed and was
@@ -88,13 +89,19 @@ void check_loaded(const fsw::LoadResult& r, const fsw::ParameterStore& store, co
   for (const auto& [id, v] : r.values) applied.set(id, v);
   fsw::ParameterSnapshot snapshot;
   fsw::take_snapshot(applied, r.state, snapshot);
-  static char buffer[16384];
+  if (r.book.pixels > fsw::PropellantBook::kMaxPixels) fail("accepted a book larger than its capacity");
+  for (std::size_t i = 0; i < r.book.pixels; ++i) {
+    if (!(r.book.fuel[i] >= 0.0f && r.book.fuel[i] <= 1.0f)) fail("accepted a pixel's fuel outside [0, 1]");
+  }
+  snapshot.book = r.book;
+  static char buffer[131072];  // ParameterPersistence's
   const std::size_t n = fsw::format_parameter_file(snapshot, mission, buffer, sizeof buffer);
-  if (n == 0) fail("format_parameter_file: the table does not fit 16 KiB");
+  if (n == 0) fail("format_parameter_file: the table and book do not fit 128 KiB");
   const std::string written(buffer, n);
   const fsw::LoadResult again = fsw::parse_parameter_file(written, mission, store);
   if (again.status != fsw::LoadStatus::kOk) fail("fsw cannot read back what it wrote:", again.detail);
   if (again.state != r.state) fail("the state changed in the round trip");
+  if (!again.book.same_as(r.book)) fail("the propellant book changed in the round trip");
   std::map<std::uint16_t, double> expected, got;
   for (std::size_t i = 0; i < snapshot.count; ++i) expected[snapshot.ids[i]] = snapshot.values[i];
   for (const auto& [id, v] : again.values) got[id] = v;
@@ -127,10 +134,13 @@ void boot(const std::string& main, const std::string& backup, unsigned presence,
   fsw::ParameterStore store = table;
   fsw::PersistentState state;
   state.tc_sequence = 12345;  // load_at_boot starts from the defaults itself
-  const fsw::BootLoad b = fsw::load_at_boot(g_path, mission, store, state);
+  fsw::PropellantBook book;
+  book.pixels = 7;  // load_at_boot clears it itself
+  const fsw::BootLoad b = fsw::load_at_boot(g_path, mission, store, state, &book);
   check_values_in_range(store, "boot left a value outside its range:");
   if (!b.refusal.empty()) {
     if (state != fsw::PersistentState{}) fail("a refused file changed the state");
+    if (book.pixels != 0) fail("a refused file left a book");
     if (!is_default(store)) fail("a refused file changed a parameter");
     return;
   }
@@ -142,11 +152,13 @@ void boot(const std::string& main, const std::string& backup, unsigned presence,
   const std::string* used = b.main == fsw::LoadStatus::kOk ? &main : (b.backup == fsw::LoadStatus::kOk ? &backup : nullptr);
   if (used == nullptr) {
     if (state != fsw::PersistentState{} || !is_default(store)) fail("nothing loaded, yet the defaults changed");
+    if (book.pixels != 0) fail("nothing loaded, yet a book");
     return;
   }
   const fsw::LoadResult r = fsw::parse_parameter_file(*used, mission, table);
   if (r.status != fsw::LoadStatus::kOk) fail("boot used a file the parser refuses");
   if (state != r.state) fail("boot's state is not the file's");
+  if (!book.same_as(r.book)) fail("boot's propellant book is not the file's");
   fsw::ParameterStore expected = table;
   for (const auto& [id, v] : r.values) expected.set(id, v);
   for (std::size_t i = 0; i < store.size(); ++i) {
