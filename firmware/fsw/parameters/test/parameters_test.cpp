@@ -51,6 +51,13 @@ std::string slurp(const std::string& p) {
 
 void spit(const std::string& p, const std::string& text) { std::ofstream(p) << text; }
 
+//! body with its crc32 line (valid checksums over whatever the body holds).
+std::string with_checksum(std::string body) {
+  char line[32];
+  std::snprintf(line, sizeof line, "crc32 %08x\n", fsw::crc32(body.data(), body.size()));
+  return body + line;
+}
+
 std::string error_of(const char* yaml, const char* mission = "{}") {
   try {
     fsw::load_table(YAML::Load(yaml), YAML::Load(mission), "t.yaml");
@@ -174,11 +181,7 @@ TEST(ParametersFile, CorruptionFallsBackToDefaultsAndTheBackupSequence) {
     EXPECT_EQ(fsw::parse_parameter_file(c.text, "cubedealps", fresh).status, c.status);
   }
   // Valid checksums over bad content.
-  auto with_crc = [](std::string body) {
-    char line[32];
-    std::snprintf(line, sizeof line, "crc32 %08x\n", fsw::crc32(body.data(), body.size()));
-    return body + line;
-  };
+  const auto with_crc = with_checksum;
   fsw::ParameterStore fresh(table());
   EXPECT_EQ(fsw::parse_parameter_file(good, "pogsat", fresh).status, fsw::LoadStatus::kWrongMission);
   EXPECT_EQ(fsw::parse_parameter_file(with_crc("format 3\nmission cubedealps\n"), "cubedealps", fresh).status,
@@ -386,12 +389,6 @@ fsw::PropellantBook sample_book(std::uint16_t n) {
 std::string formatted(const fsw::ParameterSnapshot& snap, std::vector<char>& buf) {
   const std::size_t n = fsw::format_parameter_file(snap, "hexsat", buf.data(), buf.size());
   return std::string(buf.data(), n);
-}
-
-std::string with_checksum(std::string body) {
-  char line[32];
-  std::snprintf(line, sizeof line, "crc32 %08x\n", fsw::crc32(body.data(), body.size()));
-  return body + line;
 }
 }  // namespace
 
