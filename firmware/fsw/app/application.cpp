@@ -341,6 +341,7 @@ bool Application::service_once() noexcept {
 
 void Application::flush() noexcept {
   CycleContext ctx{};
+  persistence_.take_book();  // the last interval's firing too: a clean stop loses nothing
   persistence_.run(ctx);
   persistence_.service();
   Event e;

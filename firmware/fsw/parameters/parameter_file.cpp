@@ -416,6 +416,12 @@ void ParameterPersistence::keep_book(const BookSource& source, double interval_s
   handed_book_ = start;
 }
 
+void ParameterPersistence::take_book() noexcept {
+  if (!book_source_) return;
+  book_source_->write_book(book_now_);
+  book_dirty_ = !book_now_.same_as(handed_book_);
+}
+
 void ParameterPersistence::run(const CycleContext& ctx) noexcept {
   const std::uint64_t failures = failures_.load(std::memory_order_relaxed);
   if (failures != reported_failures_) {

@@ -169,6 +169,8 @@ class ParameterPersistence final : public Component {
   //! persisted with the rest when it changed. start: the book loaded at boot (it is on
   //! disk already, so an unchanged book is not written again).
   void keep_book(const BookSource& source, double interval_s, const PropellantBook& start) noexcept;
+  //! Takes the book now, whatever the interval (shutdown: the next run() hands it over).
+  void take_book() noexcept;
 
   //! Service thread: writes the pending snapshot, if any. True if something was written.
   bool service() noexcept;

@@ -325,10 +325,11 @@ TEST(AppPropellantBook, AHexSatRestartKeepsWhatWasSpent) {
     while (h.app->service_once()) {
     }
     EXPECT_GE(h.app->persistence().writes(), 1u);
+    h.app->flush();  // as fsw's SIGTERM: the book of the last step
     EXPECT_NEAR(h.app->dups()->scheduler().table().pixel(13).fuel_kg, 0.90 * full_kg, 1e-12);
   }
   EXPECT_GT(mismatches_first, 10u) << "the reports (90 %) disagree with a full book";
-  std::ifstream file(params);
+  std::ifstream file(params);  // 90 % everywhere the reports reached
   std::stringstream text;
   text << file.rdbuf();
   EXPECT_NE(text.str().find("\npixel 13 0.899999976 0\n"), std::string::npos) << text.str().substr(0, 400);

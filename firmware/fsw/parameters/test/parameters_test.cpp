@@ -509,6 +509,12 @@ TEST(ParametersPersistence, TheBookIsTakenEveryIntervalAndWrittenWhenChanged) {
   EXPECT_EQ(source.takes, 3);
   EXPECT_FALSE(p.service());
   EXPECT_EQ(p.writes(), 2u);
+  // Shutdown: the book of this instant, not of the last interval.
+  source.book.fuel[6] = 0.5f;
+  p.take_book();
+  p.run(ctx);
+  EXPECT_TRUE(p.service());
+  EXPECT_EQ(p.writes(), 3u);
   fsw::ParameterStore again(table());
   fsw::PersistentState loaded_state;
   fsw::PropellantBook loaded;
@@ -516,6 +522,7 @@ TEST(ParametersPersistence, TheBookIsTakenEveryIntervalAndWrittenWhenChanged) {
   ASSERT_EQ(b.main, fsw::LoadStatus::kOk) << b.detail;
   EXPECT_TRUE(loaded.same_as(source.book));
   EXPECT_EQ(loaded.fuel[5], 0.25f);
+  EXPECT_EQ(loaded.fuel[6], 0.5f);
   // Started from the book on disk, an unchanged book is not written again.
   fsw::ParameterPersistence restarted(s, st, dir + "/fsw.params", "hexsat", events);
   restarted.keep_book(source, 10.0, loaded);
