@@ -28,8 +28,10 @@ mission: cubedealps
 epoch_utc: "2014-12-01T00:00:00Z"
 # 420 s: the ground link, killed at 210 s, does not hold the plant while it is down, so it
 # races the flight's end; in a local CI run the 90 s of flight left after the kill ended
-# first (rig_parts_back: "not back"), where the VM's runs see it back in 2-3 s. 210 s of
-# flight after the kill give it twice the time; the lasting fix is in the runner.
+# first (rig_parts_back: "not back"), where the VM's runs see it back in 2-3 s. The runner
+# now gives such a part 30 s of wall time after the flight to be back (RigFaults.settle);
+# the 210 s of flight after the kill keep the link's gap inside the flight, where the
+# ground store's check of the downlink sees it.
 duration_s: 420.0
 step_s: 0.1
 seed: 11

@@ -137,6 +137,23 @@ class RigFaults:
                       + (f" {safe_s:.2f} s after the kill" if safe_s is not None else f" ({why})"))
         self._write()
 
+    def settle(self, timeout_s, sleep=time.sleep):
+        """After the flight, before finish(): gives a restarted part that does not hold the
+        plant (the ground recorder, the ground link) up to timeout_s of wall time to be back.
+        The flight runs on while such a part starts again, so a kill late in a run raced the
+        flight's end: at 10-15x real time the link's few seconds of start-up are a minute of
+        flight, and on CI the end came first ('not back (the flight ended first)'). The
+        plant has stepped past the kill by then, so back is its ready line. Pending faults
+        are not injected: the flight is over."""
+        end = time.monotonic() + timeout_s
+        while self._active:
+            now = time.monotonic()
+            for active in list(self._active):
+                self._advance(active, now)
+            if not self._active or now >= end:
+                return
+            sleep(0.05)
+
     def finish(self, why):
         """At the end of the flight: a part still down or not recovered says why."""
         for record in self.records:

@@ -15,6 +15,10 @@ from .rig_faults import RigFaults
 from .rig import ROOT, Rig, RigError, programs, tail
 
 KEY_FILE = ROOT / "config" / "fsw" / "development.key"
+# [s] of wall time a restarted part that does not hold the plant (the ground link, the
+# recorder) is given after the flight ended to be back (RigFaults.settle): the criterion
+# rig_faults_survived allows 30 s in the shipped scenarios.
+RIG_FAULT_SETTLE_S = 30.0
 
 
 class Interrupted(Exception):
@@ -156,7 +160,9 @@ def run_one(scenario_name, out_dir, short=False, seed=None, duration_s=None, int
         wall = time.monotonic() - wall0
         phase("flight" if "start" in phases else "start")
         if rig_faults:
-            rig_faults.finish(rig_error or "the flight ended first")
+            if rig_error is None:        # the flight ended: a part still starting may come back
+                rig_faults.settle(RIG_FAULT_SETTLE_S)
+            rig_faults.finish(rig_error or f"not back {RIG_FAULT_SETTLE_S:g} s of wall time after the flight ended")
             facts["rig_faults"] = rig_faults.records
         if commander:
             commander.close()

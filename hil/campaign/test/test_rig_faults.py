@@ -147,3 +147,52 @@ def test_a_cage_node_restart_waits_for_it_and_records_the_supplies_before_it_sta
     assert rig.calls == [("kill", "cage_node"), ("restart", "cage_node")] and rig.up, "cage_node holds the plant"
     (r,) = json.loads((tmp_path / "rig_faults.json").read_text())
     assert (r["supplies_tripped"], r["supplies_made_safe"], r["safe_wall_s"]) == (["x", "y"], 2, pytest.approx(0.86))
+
+
+def test_a_part_still_starting_when_the_flight_ends_is_given_time_to_be_back(clock, tmp_path):
+    """The ground link killed late: the flight ends while it starts again. settle() waits for
+    its ready line (the plant is past the kill), up to its timeout, and injects nothing new."""
+    rig, mon = FakeRig(), FakeMonitor()
+    # The second fault of the link is due but waits for the first: the flight is over when
+    # the first is back, so it is not injected.
+    f = rig_faults.RigFaults([RigFault(210.0, "ground_link", 1.0), RigFault(300.0, "ground_link", 1.0)], rig, mon,
+                             tmp_path / "rig_faults.json")
+    mon.sim_time_s, mon.step = 210.0, 2100
+    f.poll()
+    clock[0] += 1.0
+    mon.sim_time_s, mon.step = 420.0, 4200        # the flight is over, the link not up yet
+    f.poll()
+    assert rig.calls == [("kill", "ground_link"), ("restart", "ground_link")] and not rig.up
+    waited = []
+
+    def sleep(s):
+        waited.append(s)
+        clock[0] += s
+        if len(waited) == 20:                     # up after 1 s more of wall time
+            rig.up = True
+
+    f.settle(30.0, sleep=sleep)
+    f.finish("not back")
+    (r,) = json.loads((tmp_path / "rig_faults.json").read_text())
+    assert r["recovered_wall_s"] == pytest.approx(2.0) and "why" not in r
+    assert rig.calls[-1] == ("restart", "ground_link") and len(rig.calls) == 2, "a fault injected after the flight"
+
+
+def test_settle_gives_up_at_its_timeout_and_the_part_is_not_back(clock, tmp_path):
+    rig, mon = FakeRig(), FakeMonitor()
+    f = rig_faults.RigFaults([RigFault(210.0, "ground_link", 1.0)], rig, mon, tmp_path / "rig_faults.json")
+    mon.sim_time_s, mon.step = 210.0, 2100
+    f.poll()
+    clock[0] += 1.0
+    mon.sim_time_s, mon.step = 420.0, 4200
+    f.poll()
+
+    def sleep(s):
+        clock[0] += s
+
+    start = clock[0]
+    f.settle(5.0, sleep=sleep)
+    assert clock[0] - start == pytest.approx(5.0, abs=0.06)
+    f.finish("not back 5 s after the flight ended")
+    (r,) = json.loads((tmp_path / "rig_faults.json").read_text())
+    assert r["recovered_wall_s"] is None and r["why"] == "not back 5 s after the flight ended"
