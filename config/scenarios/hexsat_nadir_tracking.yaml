@@ -40,20 +40,18 @@ campaign:
     - {at_s: 16110.0, command: set-mode, argument: GroundTracking}   # after three orbits
   full_blocked: >-
     The full six orbits cannot pass with docs/physics.md's DuPS at s = 0.8 m and 250 km: the
-    pixels that push along the flight direction are spent within the first orbit. Measured
-    on the rig with the battery (`./pixelrig campaign run hexsat_nadir_tracking --duration
-    6000`, seed 808): drag compensated 0.85 from t = 300 s until the along-track impulse
-    stopped at 1.32 N s at t = 2217 s, 0.29 over [300, 6000] s, against 3.7 N s of drag per
-    orbit (edge-on, Nadir held). A pixel holds T_p m_pixel / mdot_f = 7.6 mN s; only edge
-    pixels push in-plane, and only the three aft sides forward (264 pixels, 2.0 N s; the
-    rest of their impulse goes to cross-track and yaw); all 528 edge pixels hold 4.0 N s,
-    about one orbit of drag. Power is no longer a limit: the battery (150 Wh, *assumed*)
-    carries the night (lowest 75 %, no load unpowered) and Nadir held through it (p95
-    2.4 deg; once the aft sides are spent the three sides left cannot give a yaw torque
-    without a net force, and the yaw drifts slowly). Several orbits need more forward
-    impulse than the plate carries: a higher orbit (the drag falls ~20 times by 400 km) or
-    more propellant per pixel -- a mission decision, not a defect of fsw. The short version
-    (the first 10 min, sunlit, propellant to spare) passes and CI runs it.
+    edge pixels hold about one orbit and a third of drag. A pixel holds T_p m_pixel / mdot_f
+    = 7.6 mN s; only edge pixels push in-plane; all 528 hold 4.0 N s against 3.7 N s of
+    drag per orbit (edge-on, Nadir held). Measured on the rig (`./pixelrig campaign run
+    hexsat_nadir_tracking --duration 7200`, seed 808, the battery carrying the night): with
+    wear levelling (five 60 deg turns bringing a fuller side aft) and the yaw-hold allowance
+    (pixel_scheduler.in_plane_force_slack_n) fsw delivered 3.53 N s along track, compensated
+    0.93 of the drag over [2000, 4000] s, and at t = 7006 s went to drag_comp_exhausted
+    (event DragCompExhausted) with nothing left on any side; without wear levelling the
+    along-track impulse stopped at 1.32 N s at t = 2217 s. Several orbits need more impulse
+    than the plate carries: a higher orbit (the drag falls ~20 times by 400 km) or more
+    propellant per pixel -- a mission decision, not a defect of fsw. The short version (the
+    first 10 min, sunlit, propellant to spare) passes and CI runs it.
   short:
     duration_s: 600.0
     criteria:
