@@ -137,8 +137,11 @@ struct ScheduleStatus {
                                         //!< in kTwoSideExact)
   Eigen::Vector3d force_delivered_b_n;  //!< [N] cycle mean, from the firings
   Eigen::Vector3d torque_delivered_b_nm;//!< [N m] cycle mean, from the firings
-  Eigen::Vector3d force_slack_b_n;      //!< [N] in-plane force accepted off the target
-                                        //!< (delivered - target, z = 0), |.| <= in_plane_force_slack_n
+  Eigen::Vector3d force_slack_b_n;      //!< [N] in-plane force the plan accepted off the
+                                        //!< target it was solved for (delivered - target,
+                                        //!< the target scaled by a shortfall's fraction,
+                                        //!< before a simultaneity cut; z = 0), |.| <=
+                                        //!< in_plane_force_slack_n
   double power_w;                //!< [W] peak = sum of the firings' powers
   double energy_j;               //!< [J] this cycle
 };
