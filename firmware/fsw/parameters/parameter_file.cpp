@@ -429,10 +429,9 @@ void ParameterPersistence::run(const CycleContext& ctx) noexcept {
     events_.emit(EventId::kParametersWriteFailed, last_errno_.load(std::memory_order_relaxed));
   }
   if (book_source_ && (!book_taken_ || ctx.time_s - book_taken_s_ >= book_interval_s_)) {
-    book_source_->write_book(book_now_);
+    take_book();
     book_taken_ = true;
     book_taken_s_ = ctx.time_s;
-    book_dirty_ = !book_now_.same_as(handed_book_);
   }
   if (handed_any_ && store_.generation() == handed_generation_ && state_ == handed_state_ && !book_dirty_) return;
   take_snapshot(store_, state_, staging_);

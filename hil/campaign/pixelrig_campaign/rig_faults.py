@@ -84,12 +84,15 @@ class RigFaults:
     def poll(self):
         """Called from the run loop: kills, restarts, and watches the recoveries."""
         now = time.monotonic()
-        for active in list(self._active):
-            self._advance(active, now)
+        self._advance_all(now)
         while self.pending and self.monitor.sim_time_s >= self.pending[0].at_s:
             if any(a.fault.restart == self.pending[0].restart for a in self._active):
                 break                        # that part is not back yet: in order
             self._inject(self.pending.pop(0), now)
+
+    def _advance_all(self, now):
+        for active in list(self._active):
+            self._advance(active, now)
 
     def _inject(self, fault, now):
         record = {"part": fault.restart, "at_s": fault.at_s, "killed_at_s": self.monitor.sim_time_s,
@@ -148,8 +151,7 @@ class RigFaults:
         end = time.monotonic() + timeout_s
         while self._active:
             now = time.monotonic()
-            for active in list(self._active):
-                self._advance(active, now)
+            self._advance_all(now)
             if not self._active or now >= end:
                 return
             sleep(0.05)
