@@ -296,7 +296,8 @@ void load_dups(const std::string& file, const YAML::Node& mission, const YAML::N
   d->max_cross_track_rad = kDeg * r.number(gt, "fsw.ground_tracking", "max_cross_track_deg", 0.0, 90.0);
   const YAML::Node targets = r.node(gt, "fsw.ground_tracking", "targets");
   if (!targets.IsSequence() || targets.size() > DupsPointingConfig::kMaxTargets) {
-    fail(file, "fsw.ground_tracking.targets", "must be a list of at most 16 targets");
+    fail(file, "fsw.ground_tracking.targets",
+         "must be a list of at most " + std::to_string(DupsPointingConfig::kMaxTargets) + " targets");
   }
   d->target_count = targets.size();
   for (std::size_t i = 0; i < targets.size(); ++i) {

@@ -112,7 +112,8 @@ struct DupsPointingConfig {
   WearLevellingConfig wear_levelling;
   double agt_margin_rad;            //!< [rad] AGT reference this far beyond the window
   double max_cross_track_rad;       //!< [rad] a target further off the ground track is not on this pass
-  static constexpr std::size_t kMaxTargets = 16;
+  // Three orbits of tracking at docs/physics.md's n_cycles (9 an orbit at 400 km, duty 0.2).
+  static constexpr std::size_t kMaxTargets = 32;
   std::array<GroundTarget, kMaxTargets> targets;
   std::size_t target_count;
 };
