@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from . import ground_track
+
 DEG = math.pi / 180.0
 G0 = 9.80665
 
@@ -270,6 +272,20 @@ def truth_min_at_most(ctx, c):
         raise NothingToJudge(f"{col} was never sampled")
     v = float(np.nanmin(values))
     return v, f"<= {mx:g}", c.get("unit", ""), v <= mx, f"lowest {col} of the run"
+
+
+def truth_min_at_least(ctx, c):
+    """The smallest value of a truth column over the window is at least min (e.g. the
+    battery's state of charge never below the reserve)."""
+    col = _p(c, "column", kind=str)
+    mn = _p(c, "min")
+    values = ctx.column(col)[_window(ctx, c)]
+    if not np.isfinite(values).any():
+        raise NothingToJudge(f"{col} was never sampled")
+    i = int(np.nanargmin(values))
+    v = float(values[i])
+    return v, f">= {mn:g}", c.get("unit", ""), v >= mn, \
+        f"lowest {col} at t = {ctx.t[_window(ctx, c)][i]:.0f} s"
 
 
 def fraction_at_most(ctx, c):
@@ -627,6 +643,28 @@ def altitude_band(ctx, c):
     return float(worst), f"[{lo:g}, {hi:g}]", "km", bool(ok), f"altitude {h.min():.2f} .. {h.max():.2f} km"
 
 
+def mean_altitude_held(ctx, c):
+    """The orbit-mean altitude (truth: the mean over each whole orbit period, sliding by a
+    row) stays within max_change_km of the first orbit's. Averaging over an orbit removes
+    the geodetic altitude's swing with latitude (the Earth's flattening: ~13 km at 51.6 deg)
+    and J2's twice-an-orbit ripple, which are no change of the orbit; drag is."""
+    m = _window(ctx, c)
+    t, h = ctx.t[m], ctx.column("altitude_m")[m] / 1e3
+    period = ctx.scenario.orbit_period_s      # of the scenario's initial orbit
+    rows = int(round(period / _sample_spacing_s(t)))
+    if len(t) <= rows:
+        raise NothingToJudge(f"the window is {t[-1] - t[0]:.0f} s: not one whole orbit of {period:.0f} s "
+                             "to average over")
+    cum = np.concatenate([[0.0], np.cumsum(h)])
+    means = (cum[rows:] - cum[:-rows]) / rows
+    change = means - means[0]
+    worst = float(change[np.argmax(np.abs(change))])
+    mx = _p(c, "max_change_km")
+    return worst, f"|change| <= {mx:g}", "km", abs(worst) <= mx, \
+        f"orbit-mean altitude {means[0]:.2f} km over the first orbit, {means.min():.2f} .. {means.max():.2f} km " \
+        f"over the {len(means)} orbit windows; last {means[-1]:.2f} km"
+
+
 def _rotation_matrices(q):
     """Body -> ECI rotation matrices of unit quaternions q (4 x N, scalar first)."""
     w, x, y, z = q
@@ -696,8 +734,8 @@ def _held_at(ctx, frame, signal, t):
 
 
 def nadir_pointing_error(ctx, c):
-    """The 95th percentile (and the largest) of the attitude error against the Nadir
-    attitude over the window, at most max_deg. Nadir is any of the six attitudes with a side
+    """The 95th percentile of the attitude error against the Nadir attitude over the window
+    at most p95_deg, and (with max_deg) the largest at most max_deg. Nadir is any of the six attitudes with a side
     aft (nadir_error_any_side_aft_deg); while fsw reports a wear-levelling turn
     (HkDups.turning, held between its 1 Hz samples) only the tilt of the plate is judged:
     the yaw is then meant to move. How many turns fsw may fly is another criterion's."""
@@ -705,13 +743,64 @@ def nadir_pointing_error(ctx, c):
     err = nadir_error_any_side_aft_deg(ctx.truth)[m]
     turning = _held_at(ctx, "HkDups", "turning", ctx.t[m]) > 0.5
     err = np.where(turning, nadir_tilt_deg(ctx.truth)[m], err)
-    mx = _p(c, "max_deg")
+    bound = _p(c, "p95_deg")
+    mx = _p(c, "max_deg", math.inf)
     p95 = float(np.percentile(err, 95))
     spacing = _sample_spacing_s(ctx.t)
     turns = f"; {turning.sum() * spacing:.0f} s turning (tilt judged)" if turning.any() else ""
-    return p95, f"p95 <= {mx:g}", "deg", p95 <= mx, \
+    ok = p95 <= bound and err.max() <= mx
+    expected = f"p95 <= {bound:g}" + ("" if math.isinf(mx) else f", max <= {mx:g}")
+    return p95, expected, "deg", bool(ok), \
         f"attitude error against Nadir over [{ctx.t[m][0]:.0f}, {ctx.t[m][-1]:.0f}] s: median {np.median(err):.2f}, " \
         f"p95 {p95:.2f}, max {err.max():.2f} deg{turns}"
+
+
+def targets_tracked(ctx, c):
+    """Every target of the mission's fsw.ground_tracking.targets is passed in the window (the
+    satellite within hexsat_attitude.tracking_half_window_deg of it in true anomaly, and within
+    max_cross_track_deg of the orbit plane), and on each pass the plate's nadir face (body
+    -z) points at it (ground_track.line_of_sight_error_rad) with a 95th percentile error of at
+    most p95_deg. A target never passed fails: it was scheduled and not tracked."""
+    gt = ctx.mission["fsw"]["ground_tracking"]
+    targets = gt.get("targets") or []
+    if not targets:
+        raise NothingToJudge("fsw.ground_tracking.targets is empty: no target to track")
+    half = float(_resolve(ctx.mission, ctx.mission["hexsat_attitude"]["tracking_half_window_deg"])) * DEG
+    cross_max = float(gt["max_cross_track_deg"]) * DEG
+    radius = float(_resolve(ctx.mission, gt["radius_m"]))
+    orbit = ctx.mission["orbit"]
+    epoch = ground_track.days_since_j2000(orbit["epoch_utc"])
+    tt = float(_resolve(ctx.mission, orbit["tt_minus_utc_s"]))
+    m = _window(ctx, c)
+    t = ctx.t[m]
+    r = np.vstack([ctx.column(f"position_eci_{a}_m")[m] for a in "xyz"])
+    v = np.vstack([ctx.column(f"velocity_eci_{a}_m_s")[m] for a in "xyz"])
+    rb = _rotation_matrices(np.vstack([ctx.column(f"q_ib_{k}")[m] for k in "wxyz"]))
+    nadir_face = -rb[:, 2, :]
+    bound = _p(c, "p95_deg")
+    # The Earth's orientation once per minute, interpolated: a 0.25 deg/min turn (the
+    # targets move < 30 m between the rows a full evaluation would need).
+    coarse = np.arange(t[0], t[-1] + 60.0, 60.0)
+    worst, missed, lines = 0.0, [], []
+    for tgt in targets:
+        name = str(tgt.get("name", "?"))
+        e = ground_track.target_in_eci(tgt, coarse, epoch, tt)
+        e = np.vstack([np.interp(t, coarse, e[k]) for k in range(3)])
+        e /= np.linalg.norm(e, axis=0)
+        theta, cross = ground_track.pass_geometry(r, v, e)
+        spans = ground_track.passes(theta, cross, half, cross_max)
+        if not spans:
+            missed.append(name)
+            continue
+        err = np.degrees(ground_track.line_of_sight_error_rad(r, v, e, nadir_face, radius))
+        for i0, i1 in spans:
+            p95 = float(np.percentile(err[i0:i1], 95))
+            worst = max(worst, p95)
+            lines.append(f"{name} at {t[i0]:.0f} s p95 {p95:.2f}")
+    detail = f"{len(targets) - len(missed)} of {len(targets)} targets passed; " + ", ".join(lines[:40])
+    if missed:
+        detail += f"; never passed: {', '.join(missed)}"
+    return worst, f"all passed, p95 <= {bound:g} on each", "deg", not missed and worst <= bound, detail
 
 
 def drag_compensated(ctx, c):
@@ -766,11 +855,13 @@ def _resolve(mission, value):
     return value
 
 
-CHECKS = {f.__name__: f for f in (rate_below, rate_drop, total_at_most, total_at_least, truth_min_at_most, fraction_at_most,
+CHECKS = {f.__name__: f for f in (rate_below, rate_drop, total_at_most, total_at_least, truth_min_at_most,
+                                   truth_min_at_least, fraction_at_most,
                                    firing_fraction_vs_averaged, along_track_impulse_vs_averaged, face_share,
                                    mode_reached, no_firing_after_mode, telecommand_refused, telemetry_at_least, telemetry_at_most,
                                    event_reported,
-                                   plant_counter_at_least, propellant_vs_burn, altitude_band,
+                                   plant_counter_at_least, propellant_vs_burn, altitude_band, mean_altitude_held,
+                                   targets_tracked,
                                    nadir_pointing_error, drag_compensated, dups_energy_vs_equations, rig_faults_survived,
                                    cage_error_at_most)}
 

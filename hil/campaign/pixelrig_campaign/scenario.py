@@ -16,7 +16,6 @@ Campaign keys (the plant ignores them; the runner strips them from the run's cop
                       as a process of its own: supplies over SCPI with their I/O watchdogs)
     short: {duration_s, criteria: {name: {key: value}}}   --short: CI's version of the run
     blocked: why the scenario cannot pass yet (a known defect); it still runs, CI leaves it out
-    full_blocked: why its full length cannot pass (the short version can: CI runs that one)
   criteria: [{name, check, ...}]            pass criteria (pixelrig_campaign/criteria.py); one
                                             this run cannot fail (a window past its end, a
                                             `needs_run: {s, why}` longer than it) is refused
@@ -86,7 +85,6 @@ class CampaignScenario:
     mission_overrides: dict = field(default_factory=dict)
     description: str = ""
     blocked: str = ""       # this version (full or short) cannot pass yet: why
-    full_blocked: str = ""  # the full length cannot pass: why (campaign.full_blocked)
     faults_left_out: list = field(default_factory=list)
     criteria_left_out: list = field(default_factory=list)   # a cut run (--duration) cannot judge them: why
     rig_faults: list = field(default_factory=list)          # [RigFault], by at_s
@@ -193,6 +191,7 @@ CRITERION_KEYS = {
     "total_at_most": (("column", "max"), ()),
     "total_at_least": (("column", "min"), ()),
     "truth_min_at_most": (("column", "max"), ()),
+    "truth_min_at_least": (("column", "min"), ("from_s", "to_s")),
     "fraction_at_most": (("column", "of", "max"), ()),
     "firing_fraction_vs_averaged": (("rel_tolerance",), ("expected_error", "from_s", "to_s")),
     "along_track_impulse_vs_averaged": (("rel_tolerance",), ("expected_error", "from_s", "to_s")),
@@ -208,7 +207,9 @@ CRITERION_KEYS = {
     "plant_counter_at_least": (("counter", "min"), ()),
     "propellant_vs_burn": (("rel_tolerance",), ()),
     "altitude_band": (("min_km", "max_km"), ("from_s", "to_s")),
-    "nadir_pointing_error": (("max_deg",), ("from_s", "to_s")),
+    "mean_altitude_held": (("max_change_km",), ("from_s", "to_s")),
+    "nadir_pointing_error": (("p95_deg",), ("max_deg", "from_s", "to_s")),
+    "targets_tracked": (("p95_deg",), ("from_s", "to_s")),
     "drag_compensated": (("min", "max"), ("from_s", "to_s")),
     "dups_energy_vs_equations": (("rel_tolerance",), ("from_s", "to_s")),
 }
@@ -587,8 +588,10 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
             if c["check"] == "rig_faults_survived":
                 raise ScenarioError(f"{where}: criteria '{c['name']}': this run injects no rig fault "
                                     f"(campaign.rig_faults) for it to judge")
-    full_blocked = str(campaign.get("full_blocked") or "").strip()
-    blocked = str(campaign.get("blocked") or "").strip() or ("" if short else full_blocked)
+    if "full_blocked" in campaign:
+        raise ScenarioError(f"{where}: campaign.full_blocked: no longer read: a full length that cannot pass "
+                            "is `campaign.blocked`")
+    blocked = str(campaign.get("blocked") or "").strip()
     overrides = data.get("mission_overrides") or {}
     if not isinstance(overrides, dict):
         raise ScenarioError(f"{where}: mission_overrides: must map dotted paths to values")
@@ -602,7 +605,7 @@ def load(name_or_path, short=False, duration_s=None, seed=None):
                             cage=loop.get("cage", False),
                             telecommands=sorted(tcs, key=lambda t: t.at_s), criteria=criteria,
                             mission_overrides=overrides, description=str(data.get("description", "")).strip(),
-                            blocked=blocked, full_blocked=full_blocked, faults_left_out=left_out,
+                            blocked=blocked, faults_left_out=left_out,
                             criteria_left_out=criteria_left_out,
                             rig_faults=rig_faults, cage_backend=cage_backend)
 

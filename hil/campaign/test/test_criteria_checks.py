@@ -7,7 +7,7 @@ import types
 import numpy as np
 import pytest
 
-from pixelrig_campaign import criteria
+from pixelrig_campaign import criteria, ground_track
 from pixelrig_campaign import scenario as scenario_mod
 from pixelrig_campaign.records import Series
 from pixelrig_campaign.scenario import Telecommand
@@ -227,6 +227,37 @@ def propellant_vs_burn_cases():
             NOTHING: (ctx(run(firing_time_s=0.0, propellant_used_kg=0.0), mission=HALL), c)}
 
 
+def truth_min_at_least_cases():
+    c = {"column": "battery_state_of_charge", "min": 0.3}
+    night = np.concatenate((np.linspace(0.8, 0.31, 300), np.linspace(0.31, 0.5, 301)))
+    return {PASS: (ctx(run(battery_state_of_charge=night)), c),
+            FAIL: (ctx(run(battery_state_of_charge=night - 0.02)), c),   # 0.29 at the end of the night
+            NOTHING: (ctx(run(battery_state_of_charge=np.nan)), c)}
+
+
+ORBIT_400 = types.SimpleNamespace(orbit_period_s=5553.6)
+
+
+def mean_altitude_held_cases():
+    """Two and a half orbits sampled every 10 s: the flattening's swing (13 km, twice an orbit
+    as the latitude goes up and down) is no change; 3 km of decay is."""
+    n, end = 1389, 13880.0
+    t = np.linspace(0.0, end, n)
+    swing = 400e3 + 6.5e3 * np.cos(4 * math.pi * t / 5553.6)
+    c = {"max_change_km": 2.0}
+    return {PASS: (ctx(run(n, end, altitude_m=swing), scenario=ORBIT_400), c),
+            FAIL: (ctx(run(n, end, altitude_m=swing - 3e3 * t / end * 2), scenario=ORBIT_400), c),
+            NOTHING: (ctx(run(n, end, altitude_m=swing), scenario=ORBIT_400), dict(c, to_s=5000.0))}
+
+
+def test_mean_altitude_held_reads_the_change_not_the_swing():
+    context, c = mean_altitude_held_cases()[FAIL]
+    v = criteria.mean_altitude_held(context, dict(c, name="x"))
+    # A linear fall of 6 km over the run: the last orbit's mean is 6 km x (end - T)/end below
+    # the first's.
+    assert v[0] == pytest.approx(-6.0 * (13880.0 - 5553.6) / 13880.0, abs=0.05)
+
+
 def altitude_band_cases():
     c = {"min_km": 235.0, "max_km": 275.0, "from_s": 0.0, "to_s": 600.0}
     return {PASS: (ctx(run(altitude_m=np.linspace(250e3, 253.3e3, 601))), c),
@@ -245,7 +276,7 @@ def quaternion_product(p, q):
 def hexsat_orbit(n=601, end_s=600.0, inclination_deg=51.6, altitude_km=250.0):
     """A circular orbit from RAAN 0 and anomaly 0, and the Nadir attitude flown along it (body
     x along track, z to zenith): the attitude the scenario releases HexSat in at t = 0
-    (hexsat_nadir_tracking.yaml q_ib_wxyz), turning about body y at the orbital rate."""
+    (hexsat_250km_to_exhaustion.yaml q_ib_wxyz), turning about body y at the orbital rate."""
     a = 6378137.0 + altitude_km * 1e3
     rate = math.sqrt(MU / a ** 3)
     t = np.linspace(0.0, end_s, n)
@@ -278,9 +309,103 @@ def yawed(truth, angle_deg):
 
 
 def nadir_pointing_error_cases():
-    c = {"from_s": 300.0, "to_s": 600.0, "max_deg": 5.0}
+    c = {"from_s": 300.0, "to_s": 600.0, "p95_deg": 5.0}
     return {PASS: (ctx(hexsat_orbit()), c), FAIL: (ctx(yawed(hexsat_orbit(), 10.0)), c),
             NOTHING: (ctx(hexsat_orbit()), dict(c, to_s=16000.0))}
+
+
+def test_nadir_pointing_error_bounds_the_largest_error_too():
+    truth = hexsat_orbit()
+    kicked = {k: v.copy() for k, v in truth.items()}
+    spiked = yawed(truth, 8.0)                      # 8 deg for 10 s of 300: inside the p95
+    for k in ("q_ib_w", "q_ib_x", "q_ib_y", "q_ib_z"):
+        kicked[k][400:410] = spiked[k][400:410]
+    c = {"name": "x", "from_s": 300.0, "to_s": 600.0, "p95_deg": 5.0}
+    assert criteria.nadir_pointing_error(ctx(kicked), c)[3]
+    v = criteria.nadir_pointing_error(ctx(kicked), dict(c, max_deg=6.0))
+    assert not v[3] and "max 8.00" in v[4]
+
+
+def _matrix_to_quaternion(m):
+    """Scalar-first unit quaternion of a rotation matrix (Shepperd's choice of the largest)."""
+    k = np.array([[m[0, 0] - m[1, 1] - m[2, 2], m[1, 0] + m[0, 1], m[2, 0] + m[0, 2], m[2, 1] - m[1, 2]],
+                  [m[1, 0] + m[0, 1], m[1, 1] - m[0, 0] - m[2, 2], m[2, 1] + m[1, 2], m[0, 2] - m[2, 0]],
+                  [m[2, 0] + m[0, 2], m[2, 1] + m[1, 2], m[2, 2] - m[0, 0] - m[1, 1], m[1, 0] - m[0, 1]],
+                  [m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1], m[0, 0] + m[1, 1] + m[2, 2]]]) / 3
+    q = np.linalg.eigh(k)[1][:, -1]
+    return np.array([q[3], q[0], q[1], q[2]])
+
+
+TRACKING_MISSION = {"fsw": {"ground_tracking": {"max_cross_track_deg": 5.0, "radius_m": 6378137.0}},
+                    "hexsat_attitude": {"tracking_half_window_deg": 2.0},
+                    "orbit": {"epoch_utc": "2025-03-20T12:00:00Z", "tt_minus_utc_s": 69.184}}
+
+
+def _target_under(truth, t_s):
+    """The geocentric point under the satellite at t_s (on its ground track then)."""
+    i = int(np.searchsorted(truth["time_s"], t_s))
+    r = np.array([truth[f"position_eci_{a}_m"][i] for a in "xyz"])
+    days = ground_track.days_since_j2000("2025-03-20T12:00:00Z") + t_s / 86400.0
+    e = ground_track.eci_to_ecef(days, 69.184) @ (r / np.linalg.norm(r))
+    return {"name": "under", "latitude_deg": math.degrees(math.asin(e[2])),
+            "longitude_deg": math.degrees(math.atan2(e[1], e[0]))}
+
+
+def _pointing_at(truth, target):
+    """The same orbit with body -z on the target itself (x kept along track, y = z x x)."""
+    out = {k: v.copy() for k, v in truth.items()}
+    days = ground_track.days_since_j2000("2025-03-20T12:00:00Z")
+    e = ground_track.target_in_eci(target, truth["time_s"], days, 69.184)
+    for i in range(len(truth["time_s"])):
+        r = np.array([truth[f"position_eci_{a}_m"][i] for a in "xyz"])
+        v = np.array([truth[f"velocity_eci_{a}_m_s"][i] for a in "xyz"])
+        z = r - 6378137.0 * e[:, i]
+        z /= np.linalg.norm(z)
+        x = v - v.dot(z) * z
+        x /= np.linalg.norm(x)
+        q = _matrix_to_quaternion(np.column_stack([x, np.cross(z, x), z]))
+        for k, c in enumerate("wxyz"):
+            out[f"q_ib_{c}"][i] = q[k]
+    return out
+
+
+def targets_tracked_cases():
+    truth = hexsat_orbit(n=601, end_s=600.0, altitude_km=400.0)
+    target = _target_under(truth, 300.0)
+    mission = dict(TRACKING_MISSION, fsw={"ground_tracking": dict(TRACKING_MISSION["fsw"]["ground_tracking"],
+                                                                  targets=[target])})
+    c = {"p95_deg": 5.0}
+    return {PASS: (ctx(_pointing_at(truth, target), mission=mission), c),
+            FAIL: (ctx(truth, mission=mission), c),     # Nadir held through the pass: 31 deg off at +-2 deg
+            NOTHING: (ctx(truth, mission=TRACKING_MISSION | {"fsw": {"ground_tracking": {
+                "max_cross_track_deg": 5.0, "radius_m": 6378137.0, "targets": []}}}), c)}
+
+
+def test_a_target_never_passed_fails_by_name():
+    context, c = targets_tracked_cases()[PASS]
+    far = dict(_target_under(context.truth, 300.0), name="antipode")
+    far["latitude_deg"], far["longitude_deg"] = -far["latitude_deg"], far["longitude_deg"] + 180.0
+    context.mission["fsw"]["ground_tracking"]["targets"].append(far)
+    v = criteria.targets_tracked(context, dict(c, name="x"))
+    assert not v[3] and "1 of 2 targets passed" in v[4] and "never passed: antipode" in v[4]
+
+
+def test_the_nadir_pass_is_off_by_the_tracking_angle_at_the_window_edge():
+    """Held at Nadir the plate's nadir face is off the target by the angle of Eqs. 24-30 at the
+    window's edge: theta = 2 deg at 400 km, asin(R_E sin theta / kappa) = 28.9 deg."""
+    context, c = targets_tracked_cases()[FAIL]
+    v = criteria.targets_tracked(context, dict(c, name="x"))
+    r, re = 6378137.0 + 400e3, 6378137.0
+    th = 2.0 * DEG
+    kappa = math.sqrt(re ** 2 + r ** 2 - 2 * r * re * math.cos(th))
+    edge = math.degrees(math.asin(re * math.sin(th) / kappa))
+    assert 0.8 * edge < v[0] < edge + 0.5, v
+
+
+def test_gmst_matches_vallados_example():
+    # Vallado, Fundamentals of Astrodynamics, Example 3-5: 1992-08-20 12:14 UT1 -> 152.578788 deg.
+    days = 2448855.009722 - 2451545.0
+    assert math.degrees(ground_track.gmst_rad(days)) == pytest.approx(152.578788, abs=1e-4)
 
 
 def drag_compensated_cases():
@@ -409,7 +534,8 @@ def test_cage_error_reads_a_percentile_and_the_window_the_bag_covers():
 
 CASES = {"rig_faults_survived": rig_faults_cases, "cage_error_at_most": cage_error_cases, "rate_below": rate_below_cases, "rate_drop": rate_drop_cases, "total_at_most": total_at_most_cases,
          "total_at_least": total_at_least_cases, "truth_min_at_most": truth_min_at_most_cases,
-         "fraction_at_most": fraction_at_most_cases, "firing_fraction_vs_averaged": firing_fraction_vs_averaged_cases,
+         "fraction_at_most": fraction_at_most_cases, "truth_min_at_least": truth_min_at_least_cases,
+         "mean_altitude_held": mean_altitude_held_cases, "targets_tracked": targets_tracked_cases, "firing_fraction_vs_averaged": firing_fraction_vs_averaged_cases,
          "along_track_impulse_vs_averaged": along_track_impulse_vs_averaged_cases, "face_share": face_share_cases,
          "mode_reached": mode_reached_cases, "no_firing_after_mode": no_firing_after_mode_cases,
          "telecommand_refused": telecommand_refused_cases, "telemetry_at_least": telemetry_at_least_cases,
@@ -486,7 +612,7 @@ def test_nadir_error_counts_any_side_aft_and_the_tilt_is_the_normal_alone():
 def test_nadir_error_while_fsw_turns_judges_the_tilt_only():
     """Half way through a wear-levelling turn the yaw is 30 deg off every side: judged only
     while fsw says it is turning (HkDups.turning), in full otherwise."""
-    c = {"name": "x", "from_s": 300.0, "to_s": 600.0, "max_deg": 5.0}
+    c = {"name": "x", "from_s": 300.0, "to_s": 600.0, "p95_deg": 5.0}
     mid_turn = yawed(hexsat_orbit(), 30.0)
     turning = {"HkDups": Series(t_s=[float(t) for t in range(0, 601)], values={"turning": [1.0] * 601})}
     settled = {"HkDups": Series(t_s=[float(t) for t in range(0, 601)], values={"turning": [0.0] * 601})}
