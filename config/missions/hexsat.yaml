@@ -88,7 +88,7 @@ power:
   # bus, which the array (Eq. 3) and this battery feed; a firing the bus cannot power runs
   # at the fraction it can. docs/physics.md budgets power as an orbit average (Eqs. 31-32), which
   # needs a store, but sizes none: every figure here is *assumed*. Sizing for the largest
-  # plate flown (s = 0.8 m at 250 km, config/scenarios/hexsat_nadir_tracking.yaml): the
+  # plate flown (s = 0.8 m at 250 km, config/scenarios/hexsat_250km_to_exhaustion.yaml): the
   # night (eclipse ~2,150 s plus the arcs where the zenith-facing array gives little) is
   # ~2,700 s; the DuPS then needs ~60 W for the drag (0.7 mN / T_p, measured on the rig)
   # and a few W of attitude control, the avionics 10 W: ~55 Wh a night, a third of this

@@ -13,8 +13,7 @@ from pixelrig_campaign.run import run_one
 pytestmark = pytest.mark.vcan
 
 SHIPPED = sorted(scenario.shipped())
-# A scenario marked `campaign.blocked` (a known defect, named there) still runs; CI leaves it
-# out. `campaign.full_blocked` blocks only the full length: its short version runs here.
+# A scenario marked `campaign.blocked` (a known defect, named there) still runs; CI leaves it out.
 RUNNABLE = [n for n in SHIPPED if not scenario.load(n, short=True).blocked]
 
 

@@ -83,8 +83,6 @@ def cmd_list(_args):
               f"{sc.description.splitlines()[0] if sc.description else ''}")
         if short.blocked:
             print(f"{'':28s} BLOCKED (CI leaves it out): {short.blocked}")
-        elif sc.full_blocked:
-            print(f"{'':28s} FULL LENGTH BLOCKED (CI runs the short version): {sc.full_blocked}")
     return 0
 
 
@@ -108,7 +106,7 @@ def cmd_run_all(args, argv):
     rows = []
     for name in sorted(scenario_mod.shipped()):
         sc = scenario_mod.load(name, short=args.short)
-        blocked = sc.blocked or ("" if args.short else sc.full_blocked)
+        blocked = sc.blocked
         if not sc.criteria or blocked:
             rows.append((name, "not flown", blocked or "no criteria"))
             continue

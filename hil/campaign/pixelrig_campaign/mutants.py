@@ -36,7 +36,7 @@ MUTANTS = {
     "safe_at_40pct": MutantSpec(("cubedealps", "hexsat", "pogsat"), "cubedealps_1f"),
     "worst_quadrant": MutantSpec(("cubedealps",), "cubedealps_1f"),
     "no_sun_gate": MutantSpec(("pogsat",), "pogsat_orbit_lowering"),
-    "no_drag_comp": MutantSpec(("hexsat",), "hexsat_nadir_tracking"),
+    "no_drag_comp": MutantSpec(("hexsat",), "hexsat_250km_to_exhaustion"),
     "stale_cup_ok": MutantSpec(("cubedealps",), "cubedealps_fault_response"),
     "accept_any_mac": MutantSpec(("cubedealps", "hexsat", "pogsat"), "cubedealps_fault_response"),
     "bdot_sign": MutantSpec(("pogsat",), "pogsat_detumble"),

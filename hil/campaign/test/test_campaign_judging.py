@@ -48,24 +48,19 @@ def test_overrides_reach_the_mission_file(tmp_path):
 
 def test_fsw_and_the_plant_share_the_scenario_epoch(tmp_path):
     import yaml
-    sc = scenario.load("hexsat_nadir_tracking")
+    sc = scenario.load("hexsat_nadir_tracking_400km")
     mission_path, _ = scenario.write_run_files(sc, tmp_path)
     assert yaml.safe_load(mission_path.read_text())["orbit"]["epoch_utc"] == sc.data["epoch_utc"]
     assert sc.data["epoch_utc"] != yaml.safe_load((scenario.MISSION_DIR / "hexsat.yaml").read_text())["orbit"]["epoch_utc"]
 
 
-def test_full_blocked_blocks_the_full_length_only(tmp_path):
-    text = (scenario.SCENARIO_DIR / "pogsat_detumble.yaml").read_text()
-    data = yaml.safe_load(text)
+def test_the_retired_full_blocked_key_is_refused(tmp_path):
+    data = yaml.safe_load((scenario.SCENARIO_DIR / "pogsat_detumble.yaml").read_text())
     data["campaign"]["full_blocked"] = "the propellant runs out"
     path = tmp_path / "x.yaml"
     path.write_text(yaml.safe_dump(data))
-    assert scenario.load(path).blocked == "the propellant runs out"
-    assert scenario.load(path).full_blocked == "the propellant runs out"
-    assert scenario.load(path, short=True).blocked == ""
-    data["campaign"]["blocked"] = "a defect"
-    path.write_text(yaml.safe_dump(data))
-    assert scenario.load(path, short=True).blocked == "a defect"
+    with pytest.raises(scenario.ScenarioError, match="campaign.full_blocked: no longer read"):
+        scenario.load(path)
 
 
 def test_a_bad_override_names_the_path(tmp_path):

@@ -132,7 +132,7 @@ def test_a_clock_of_fewer_than_two_rows_is_an_error_naming_it(tmp_path):
 
 
 def write_scenario(tmp_path, change):
-    data = yaml.safe_load((scenario.SCENARIO_DIR / "hexsat_nadir_tracking.yaml").read_text())
+    data = yaml.safe_load((scenario.SCENARIO_DIR / "hexsat_250km_to_exhaustion.yaml").read_text())
     change(data)
     path = tmp_path / "x.yaml"
     path.write_text(yaml.safe_dump(data))
@@ -145,12 +145,12 @@ def test_a_criterion_the_run_cannot_fail_is_refused_on_loading(tmp_path):
     with pytest.raises(scenario.ScenarioError, match="power_kept': cannot fail in a run of 600 s .*first shadow"):
         scenario.load(path, short=True)
     # a window past the end of the version's run
-    path = write_scenario(tmp_path, lambda d: d["campaign"]["short"]["criteria"].pop("pointing_error"))
-    with pytest.raises(scenario.ScenarioError, match="pointing_error': to_s: 16000 s is not inside the run"):
+    path = write_scenario(tmp_path, lambda d: d["campaign"]["short"]["criteria"].pop("pointing_before"))
+    with pytest.raises(scenario.ScenarioError, match="pointing_before': to_s: 6900 s is not inside the run"):
         scenario.load(path, short=True)
     # the shipped file loads, and the full length keeps the criterion
-    assert "power_kept" in [c["name"] for c in scenario.load("hexsat_nadir_tracking").criteria]
-    assert "power_kept" not in [c["name"] for c in scenario.load("hexsat_nadir_tracking", short=True).criteria]
+    assert "power_kept" in [c["name"] for c in scenario.load("hexsat_250km_to_exhaustion").criteria]
+    assert "power_kept" not in [c["name"] for c in scenario.load("hexsat_250km_to_exhaustion", short=True).criteria]
 
 
 def test_needs_run_must_say_why(tmp_path):
