@@ -47,7 +47,10 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, const plant::Plant& 
     c.insert(c.end(), {"vat_active_quadrant_face1", "vat_active_quadrant_face2", "vat_pulses",
                        "vat_pixels_spent"});
   }
-  if (dups_) c.insert(c.end(), {"dups_pixels_fired", "dups_pixels_spent"});
+  if (dups_) {
+    c.insert(c.end(), {"dups_pixels_fired", "dups_pixels_spent", "dups_edge_impulse_left_n_s",
+                       "dups_edge_impulse_at_cosine_n_s"});
+  }
   if (hall_) c.insert(c.end(), {"hall_firing", "hall_cathode_xenon_kg", "hall_firing_outside_full_sun_s"});
   if (magnetorquer_) vec3(c, "magnetorquer_dipole", "a_m2");
   if (battery_) {
@@ -152,6 +155,8 @@ void TimeSeriesWriter::write(const plant::Plant& plant, const plant::SensorReadi
   if (dups_) {
     number(static_cast<double>(plant.dups()->fired_last_step().size()));
     number(static_cast<double>(plant.dups()->pixels_spent()));
+    number(plant.dups()->edge_impulse_left_n_s());
+    number(plant.dups()->edge_impulse_at_cosine_n_s());
   }
   if (hall_) {
     number(plant.hall()->firing() ? 1.0 : 0.0);

@@ -2,6 +2,7 @@
 #include "actuators/dups_grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "pixel_scheduler_config.hpp"
 
@@ -68,7 +69,13 @@ double DupsGrid::demand_w(double t_s, double dt_s) const {
   return w;
 }
 
-ActuatorOutput DupsGrid::step(double t_s, double dt_s, double power_fraction) {
+namespace {
+// Edge pixels thrust in the plate's plane (pixel_layout.hpp), facesheet pixels along +-z.
+bool edge_pixel(const Eigen::Vector3d& thrust_direction_b) { return std::abs(thrust_direction_b.z()) < 1e-9; }
+}  // namespace
+
+ActuatorOutput DupsGrid::step(double t_s, double dt_s, double power_fraction,
+                              const Eigen::Vector3d& flight_direction_b) {
   ActuatorOutput out;
   fired_last_step_.clear();
   const auto& sc = config_.spacecraft;
@@ -80,8 +87,12 @@ ActuatorOutput DupsGrid::step(double t_s, double dt_s, double power_fraction) {
     const double power_w = f.power_w * fraction;
     const double flow_kg_s = sc.mass_flow_per_power_kg_s_w * power_w;
     const double share = fire_s / dt_s;
-    out.add_point_force(table_->thrust_direction_b(f.pixel) * (sc.thrust_to_power_n_w * power_w * share),
-                        table_->pixel(f.pixel).position_b_m);
+    const Eigen::Vector3d direction = table_->thrust_direction_b(f.pixel);
+    out.add_point_force(direction * (sc.thrust_to_power_n_w * power_w * share), table_->pixel(f.pixel).position_b_m);
+    if (edge_pixel(direction)) {
+      edge_impulse_at_cosine_n_s_ +=
+          sc.thrust_to_power_n_w * power_w * fire_s * std::max(0.0, direction.dot(flight_direction_b));
+    }
     out.mass_flow_kg_s += flow_kg_s * share;
     out.firing = true;
     table_->consume_fuel_kg(f.pixel, flow_kg_s * fire_s);
@@ -129,6 +140,16 @@ double DupsGrid::fuel_remaining_kg() const {
   double kg = 0.0;
   for (std::size_t i = 0; i < table_->size(); ++i) kg += table_->pixel(i).fuel_kg;
   return kg;
+}
+
+double DupsGrid::edge_impulse_left_n_s() const {
+  double kg = 0.0;
+  for (std::size_t i = 0; i < table_->size(); ++i) {
+    const pixel_scheduler::Pixel& px = table_->pixel(i);
+    if (px.health != pixel_scheduler::PixelHealth::kFailed && edge_pixel(table_->thrust_direction_b(i))) kg += px.fuel_kg;
+  }
+  const auto& sc = config_.spacecraft;
+  return sc.thrust_to_power_n_w * kg / sc.mass_flow_per_power_kg_s_w;
 }
 
 double DupsGrid::full_burn_time_s(double power_w) const {

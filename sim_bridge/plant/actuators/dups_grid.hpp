@@ -17,6 +17,10 @@
 // every firing pixel runs at that fraction of its power, so its thrust and flow scale
 // alike (both linear in P).
 // A failed pixel (scenario fault) accepts commands but produces nothing.
+// Truth for the propellant criteria (docs/physics.md section 2, "Propellant endurance"):
+// the edge pixels' impulse left, J = T_p m / mdot_f of their fuel whatever the power, and
+// the impulse their firings could at best have given along the flight direction: each
+// burn's J at max(0, cos) of its thrust direction to the flight direction when it fired.
 // Rejected commands (counted by the caller): unknown pixel, power above the pixel's
 // limit, more simultaneous firings than the hardware's slots.
 #pragma once
@@ -54,8 +58,10 @@ class DupsGrid {
   DupsCommandResult command(std::size_t pixel, double power_w, double duration_s, double now_s);
   //! [W] mean electrical power the firings would draw over [t_s, t_s + dt_s) at full power.
   double demand_w(double t_s, double dt_s) const;
-  //! Fires over [t_s, t_s + dt_s), every pixel at power_fraction (in [0, 1]) of its command.
-  ActuatorOutput step(double t_s, double dt_s, double power_fraction = 1.0);
+  //! Fires over [t_s, t_s + dt_s), every pixel at power_fraction (in [0, 1]) of its command;
+  //! flight_direction_b (unit, body frame; zero: none) weighs the edge burns' impulse.
+  ActuatorOutput step(double t_s, double dt_s, double power_fraction = 1.0,
+                      const Eigen::Vector3d& flight_direction_b = Eigen::Vector3d::Zero());
   void fail_pixel(std::size_t pixel);
 
   std::size_t size() const { return table_->size(); }
@@ -66,6 +72,10 @@ class DupsGrid {
   std::size_t pixels_spent() const;
   std::size_t pixels_failed() const;
   double fuel_remaining_kg() const;
+  //! [N s] T_p / mdot_f x the fuel of the edge pixels that can still fire.
+  double edge_impulse_left_n_s() const;
+  //! [N s] the edge burns so far, each at max(0, thrust direction . flight direction).
+  double edge_impulse_at_cosine_n_s() const { return edge_impulse_at_cosine_n_s_; }
   //! [s] how long pixel i burns at power_w from full: m_pixel / (P mdot_f).
   double full_burn_time_s(double power_w) const;
   //! Pixels that fired in the last step, in command order.
@@ -86,6 +96,7 @@ class DupsGrid {
   std::unique_ptr<pixel_scheduler::PixelTable> table_;  // ~160 kB: on the heap
   std::vector<Firing> active_;
   std::vector<std::uint16_t> fired_last_step_;
+  double edge_impulse_at_cosine_n_s_ = 0.0;
 };
 
 }  // namespace pixelrig::plant

@@ -266,7 +266,10 @@ void Plant::advance() {
       }
       dups_load_w = demand_w * fraction;
     }
-    out += dups_->step(t, dt, fraction);
+    const Eigen::Vector3d v = truth().velocity_eci_m_s;
+    const Eigen::Vector3d flight_b =
+        v.norm() > 0.0 ? Eigen::Vector3d(truth().q_ib.conjugate() * v.normalized()) : Eigen::Vector3d::Zero();
+    out += dups_->step(t, dt, fraction, flight_b);
   }
   if (battery_) {
     battery_->step(array_w, dups_load_w, dt);

@@ -8,7 +8,10 @@
 //    step); at a fraction of it every pixel's thrust and flow scale by that fraction, and
 //    the impulse a pixel holds stays T_p m_pixel / mdot_f;
 //  * rejected commands: unknown pixel, power above the limit, no free slot; a failed pixel
-//    produces nothing.
+//    produces nothing;
+//  * the propellant truth (section 2, "Propellant endurance"): at s = 0.8 m the 528 edge
+//    pixels hold 528 T_p m_pixel / mdot_f = 4.007 N s; an edge burn counts at max(0, cos)
+//    of its thrust direction to the flight direction, a facesheet burn not at all.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -146,6 +149,40 @@ TEST(DupsGrid, FailedPixelProducesNothing) {
   EXPECT_EQ(dups.health(5), DupsGrid::Health::failed);
   EXPECT_EQ(dups.pixels_failed(), 1u);
   EXPECT_DOUBLE_EQ(dups.pixel_fuel_kg(5), 0.912e-6);
+}
+
+TEST(DupsGrid, EdgeImpulseLeftIsEveryEdgePixelsImpulse) {
+  DupsGrid g(hexsat(0.8));
+  const double pixel_n_s = 11.65e-6 * 0.912e-6 / 1.4e-9;  // 7.589 mN s
+  EXPECT_NEAR(g.edge_impulse_left_n_s(), 528 * pixel_n_s, 1e-12);
+  // Spending edge pixel 0 completely takes one pixel's impulse; a failed edge pixel too.
+  ASSERT_EQ(g.command(0, 20.0, 100.0, 0.0), DupsCommandResult::accepted);
+  for (int k = 0; k < 400; ++k) g.step(0.1 * k, 0.1);
+  EXPECT_EQ(g.health(0), DupsGrid::Health::spent);
+  g.fail_pixel(1);
+  EXPECT_NEAR(g.edge_impulse_left_n_s(), 526 * pixel_n_s, 1e-12);
+}
+
+TEST(DupsGrid, AnEdgeBurnCountsAtTheCosineToTheFlightDirection) {
+  const double pixel_n_s = 11.65e-6 * 0.912e-6 / 1.4e-9;
+  for (const double angle_deg : {0.0, 60.0, 120.0, 180.0}) {
+    DupsGrid g(hexsat(0.8));
+    const Eigen::Vector3d d = g.table().thrust_direction_b(5);
+    ASSERT_NEAR(d.z(), 0.0, 1e-15);  // an edge pixel
+    const double a = angle_deg * M_PI / 180.0;
+    const Eigen::Vector3d flight = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()) * d;
+    ASSERT_EQ(g.command(5, 20.0, 100.0, 0.0), DupsCommandResult::accepted);
+    for (int k = 0; k < 400; ++k) g.step(0.1 * k, 0.1, 1.0, flight);
+    EXPECT_NEAR(g.edge_impulse_at_cosine_n_s(), pixel_n_s * std::max(0.0, std::cos(a)), 1e-9 * pixel_n_s)
+        << angle_deg << " deg";
+  }
+  // A facesheet pixel (thrust along +-z) gives no along-track impulse: it is not counted.
+  DupsGrid g(hexsat(0.8));
+  const std::size_t face = g.size() - 1;
+  ASSERT_GT(std::abs(g.table().thrust_direction_b(face).z()), 0.99);
+  ASSERT_EQ(g.command(face, 20.0, 5.0, 0.0), DupsCommandResult::accepted);
+  for (int k = 0; k < 50; ++k) g.step(0.1 * k, 0.1, 1.0, g.table().thrust_direction_b(face));
+  EXPECT_EQ(g.edge_impulse_at_cosine_n_s(), 0.0);
 }
 
 }  // namespace
