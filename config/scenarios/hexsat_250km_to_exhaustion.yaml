@@ -51,7 +51,9 @@ campaign:
       drag_while_authority: {to_s: 600.0}
       wear_levelling_turned: skip
       wear_levelling_events: skip
-      exhaustion_event: skip
+      exhaustion_vs_truth: skip
+      exhaustion_forecast: skip
+      plate_impulse: skip
       exhausted_mode: skip
       dups_energy: {to_s: 600.0}
       power_kept: skip
@@ -86,12 +88,16 @@ criteria:
     check: event_reported
     event: WearLevelTurn
     min: 1
-  - name: exhaustion_event
-    check: event_reported
-    event: DragCompExhausted
-    min: 1
-    after_s: 6000.0
-    until_s: 8000.0
+  - name: exhaustion_vs_truth
+    check: exhaustion_vs_truth        # fsw's DragCompExhausted against the plant's edge impulse left
+    max_s: 60.0
+  - name: exhaustion_forecast
+    check: exhaustion_forecast        # HkDups.endurance_orbits as downlinked 30 min before the truth's exhaustion
+    lead_s: 1800.0
+    rel_tolerance: 0.1
+  - name: plate_impulse
+    check: impulse_vs_plate_maximum   # along-track impulse against every edge burn at its cosine + what is left
+    min: 0.85
   - name: exhausted_mode
     check: mode_reached
     mode: DragCompExhausted

@@ -845,6 +845,83 @@ def dups_energy_vs_equations(ctx, c):
         f"error {err * 100:+.1f} %"
 
 
+def _truth_exhaustion_s(ctx):
+    """(time, threshold) of the truth's exhaustion: the first row where the edge pixels'
+    impulse left (dups_edge_impulse_left_n_s, the plant's) is below the mission's
+    fsw.propellant.exhausted_below_n_s, the figure fsw's own exhaustion is defined by."""
+    threshold = float(_resolve(ctx.mission, ctx.mission["fsw"]["propellant"]["exhausted_below_n_s"]))
+    left = ctx.column("dups_edge_impulse_left_n_s")
+    below = np.flatnonzero(left < threshold)
+    if len(below) == 0:
+        raise NothingToJudge(f"the edge pixels still hold {left[-1]:.4g} N s at the end of the run "
+                             f"(exhausted below {threshold:g} N s): the truth never ran out")
+    return float(ctx.t[below[0]]), threshold
+
+
+def _first_event_s(ctx, name):
+    from .verify_target import event_ids
+    (event_id,) = event_ids([name])
+    s = _series(ctx, "Event", "event_id")
+    t = np.asarray(s.t_s)[s.array("event_id") == event_id]
+    return float(t[0]) if len(t) else None
+
+
+def exhaustion_vs_truth(ctx, c):
+    """fsw's first DragCompExhausted event within max_s of the truth's exhaustion
+    (_truth_exhaustion_s): its book of the pixels against the plant's."""
+    truth_s, threshold = _truth_exhaustion_s(ctx)
+    fsw_s = _first_event_s(ctx, "DragCompExhausted")
+    mx = _p(c, "max_s")
+    if fsw_s is None:
+        return math.inf, f"|fsw - truth| <= {mx:g}", "s", False, \
+            f"the truth ran out at t = {truth_s:.0f} s (edge impulse < {threshold:g} N s); fsw never reported DragCompExhausted"
+    d = fsw_s - truth_s
+    return d, f"|fsw - truth| <= {mx:g}", "s", abs(d) <= mx, \
+        f"DragCompExhausted at t = {fsw_s:.0f} s, the truth's edge impulse below {threshold:g} N s at t = {truth_s:.0f} s"
+
+
+def exhaustion_forecast(ctx, c):
+    """fsw's forecast of the exhaustion as downlinked lead_s before the truth's exhaustion:
+    the time of the last HkDups at or before then plus its endurance_orbits x the orbit
+    period, within rel_tolerance of the truth's exhaustion time (both from t = 0)."""
+    truth_s, _ = _truth_exhaustion_s(ctx)
+    lead = _p(c, "lead_s")
+    at = truth_s - lead
+    if at <= 0:
+        raise NothingToJudge(f"the truth ran out at t = {truth_s:.0f} s, less than lead_s = {lead:g} s into the run")
+    s = _series(ctx, "HkDups", "endurance_orbits")
+    t = np.asarray(s.t_s)
+    i = int(np.searchsorted(t, at, side="right")) - 1
+    if i < 0 or at - t[i] > 60.0:
+        raise NothingToJudge(f"no HkDups within 60 s before t = {at:.0f} s")
+    period = ctx.scenario.orbit_period_s
+    predicted = float(t[i] + s.array("endurance_orbits")[i] * period)
+    err = predicted / truth_s - 1.0
+    tol = _p(c, "rel_tolerance")
+    return err, f"|error| <= {tol:g}", "", abs(err) <= tol, \
+        f"at t = {t[i]:.0f} s fsw downlinked {s.array('endurance_orbits')[i]:.2f} orbits of endurance: exhaustion " \
+        f"forecast at t = {predicted:.0f} s, the truth's at t = {truth_s:.0f} s"
+
+
+def impulse_vs_plate_maximum(ctx, c):
+    """The along-track impulse the thrust delivered over the run (impulse_along_track_n_s)
+    against the most the plate's edge pixels could have given: every burn's impulse at
+    max(0, cos) of its thrust to the flight direction when it fired
+    (dups_edge_impulse_at_cosine_n_s), and what is left at cos 1 (a turn could bring it aft);
+    the fraction at least min."""
+    delivered = _final(ctx, "impulse_along_track_n_s")
+    at_cos = _final(ctx, "dups_edge_impulse_at_cosine_n_s")
+    left = _final(ctx, "dups_edge_impulse_left_n_s")
+    most = at_cos + left
+    if not most > 0:
+        raise NothingToJudge("the plate's edge pixels never held any impulse")
+    frac = delivered / most
+    mn = _p(c, "min")
+    return frac, f">= {mn:g}", "", frac >= mn, \
+        f"delivered {delivered:.4g} N s along track of a maximum {most:.4g} N s ({at_cos:.4g} N s burnt at its " \
+        f"cosine, {left:.4g} N s left)"
+
+
 def _resolve(mission, value):
     """A mission value may be the dotted path of another field."""
     if isinstance(value, str):
@@ -861,7 +938,7 @@ CHECKS = {f.__name__: f for f in (rate_below, rate_drop, total_at_most, total_at
                                    mode_reached, no_firing_after_mode, telecommand_refused, telemetry_at_least, telemetry_at_most,
                                    event_reported,
                                    plant_counter_at_least, propellant_vs_burn, altitude_band, mean_altitude_held,
-                                   targets_tracked,
+                                   targets_tracked, exhaustion_vs_truth, exhaustion_forecast, impulse_vs_plate_maximum,
                                    nadir_pointing_error, drag_compensated, dups_energy_vs_equations, rig_faults_survived,
                                    cage_error_at_most)}
 

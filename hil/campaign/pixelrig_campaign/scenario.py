@@ -210,6 +210,9 @@ CRITERION_KEYS = {
     "mean_altitude_held": (("max_change_km",), ("from_s", "to_s")),
     "nadir_pointing_error": (("p95_deg",), ("max_deg", "from_s", "to_s")),
     "targets_tracked": (("p95_deg",), ("from_s", "to_s")),
+    "exhaustion_vs_truth": (("max_s",), ()),
+    "exhaustion_forecast": (("lead_s", "rel_tolerance"), ()),
+    "impulse_vs_plate_maximum": (("min",), ()),
     "drag_compensated": (("min", "max"), ("from_s", "to_s")),
     "dups_energy_vs_equations": (("rel_tolerance",), ("from_s", "to_s")),
 }
@@ -220,7 +223,7 @@ INPUTS = {"error_frames": "the CAN controllers' error frames (protocol errors, b
 TEXT_KEYS = ("column", "of", "mode", "after_telecommand", "command", "result", "signal", "counter", "unit",
              "description", "event", "count")
 TIME_KEYS = ("by_s", "window_s", "from_s", "to_s", "after_s", "until_s", "within_s", "max_silence_s", "grace_s",
-             "max_recover_s", "max_safe_s")
+             "max_recover_s", "max_safe_s", "max_s", "lead_s")
 
 
 def _check_criterion(where, c, telecommands):

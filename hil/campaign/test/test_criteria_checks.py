@@ -402,6 +402,61 @@ def test_the_nadir_pass_is_off_by_the_tracking_angle_at_the_window_edge():
     assert 0.8 * edge < v[0] < edge + 0.5, v
 
 
+EXHAUSTION_MISSION = {"fsw": {"propellant": {"exhausted_below_n_s": 0.01}}}
+DRAG_COMP_EXHAUSTED = 37                 # events.def
+
+
+def _running_out(end_s=600.0, out_at_s=400.0):
+    """The edge pixels' impulse falling linearly from 1 N s to nothing at out_at_s."""
+    t = np.linspace(0.0, end_s, 601)
+    return run(dups_edge_impulse_left_n_s=np.clip(1.0 - t / out_at_s, 0.0, None))
+
+
+def _events_at(*times):
+    return {"Event": Series(t_s=list(times), values={"event_id": [float(DRAG_COMP_EXHAUSTED)] * len(times),
+                                                     "argument": [0.0] * len(times)})}
+
+
+def exhaustion_vs_truth_cases():
+    c = {"max_s": 60.0}
+    # The truth is below 0.01 N s from t = 396 s (1 - t/400 < 0.01).
+    return {PASS: (ctx(_running_out(), _events_at(420.0), mission=EXHAUSTION_MISSION), c),
+            FAIL: (ctx(_running_out(), _events_at(480.0), mission=EXHAUSTION_MISSION), c),
+            NOTHING: (ctx(_running_out(out_at_s=1000.0), _events_at(420.0), mission=EXHAUSTION_MISSION), c)}
+
+
+def test_no_exhaustion_event_at_all_fails():
+    other = {"Event": Series(t_s=[420.0], values={"event_id": [36.0], "argument": [1.0]})}   # a WearLevelTurn
+    v = criteria.exhaustion_vs_truth(ctx(_running_out(), other, mission=EXHAUSTION_MISSION), {"name": "x", "max_s": 60.0})
+    assert not v[3] and "never reported DragCompExhausted" in v[4]
+
+
+def _endurance(pairs):
+    return {"HkDups": Series(t_s=[p[0] for p in pairs], values={"endurance_orbits": [p[1] for p in pairs]})}
+
+
+def exhaustion_forecast_cases():
+    # Truth out at 396 s; 200 s before, at t = 196 s, fsw said 0.4 orbits of 500 s: 396 s.
+    orbit = types.SimpleNamespace(orbit_period_s=500.0)
+    c = {"lead_s": 200.0, "rel_tolerance": 0.1}
+    right = _endurance([(t, (396.0 - t) / 500.0) for t in range(0, 601, 10)])
+    early = _endurance([(t, 0.5 * (396.0 - t) / 500.0) for t in range(0, 601, 10)])   # forecast at 296 s: -25 %
+    return {PASS: (ctx(_running_out(), right, mission=EXHAUSTION_MISSION, scenario=orbit), c),
+            FAIL: (ctx(_running_out(), early, mission=EXHAUSTION_MISSION, scenario=orbit), c),
+            NOTHING: (ctx(_running_out(), right, mission=EXHAUSTION_MISSION, scenario=orbit), dict(c, lead_s=500.0))}
+
+
+def impulse_vs_plate_maximum_cases():
+    c = {"min": 0.85}
+    def plate(delivered, at_cosine, left):
+        return run(impulse_along_track_n_s=np.linspace(0, delivered, 601),
+                   dups_edge_impulse_at_cosine_n_s=np.linspace(0, at_cosine, 601),
+                   dups_edge_impulse_left_n_s=np.linspace(4.0, left, 601))
+    return {PASS: (ctx(plate(3.5, 3.9, 0.05)), c),       # 0.886 of 3.95
+            FAIL: (ctx(plate(3.5, 3.5, 1.0)), c),        # 1 N s stranded: 3.5 / 4.5 = 0.78
+            NOTHING: (ctx(plate(0.0, 0.0, 0.0) | {"dups_edge_impulse_left_n_s": np.zeros(601)}), c)}
+
+
 def test_gmst_matches_vallados_example():
     # Vallado, Fundamentals of Astrodynamics, Example 3-5: 1992-08-20 12:14 UT1 -> 152.578788 deg.
     days = 2448855.009722 - 2451545.0
@@ -535,7 +590,9 @@ def test_cage_error_reads_a_percentile_and_the_window_the_bag_covers():
 CASES = {"rig_faults_survived": rig_faults_cases, "cage_error_at_most": cage_error_cases, "rate_below": rate_below_cases, "rate_drop": rate_drop_cases, "total_at_most": total_at_most_cases,
          "total_at_least": total_at_least_cases, "truth_min_at_most": truth_min_at_most_cases,
          "fraction_at_most": fraction_at_most_cases, "truth_min_at_least": truth_min_at_least_cases,
-         "mean_altitude_held": mean_altitude_held_cases, "targets_tracked": targets_tracked_cases, "firing_fraction_vs_averaged": firing_fraction_vs_averaged_cases,
+         "mean_altitude_held": mean_altitude_held_cases, "targets_tracked": targets_tracked_cases,
+         "exhaustion_vs_truth": exhaustion_vs_truth_cases, "exhaustion_forecast": exhaustion_forecast_cases,
+         "impulse_vs_plate_maximum": impulse_vs_plate_maximum_cases, "firing_fraction_vs_averaged": firing_fraction_vs_averaged_cases,
          "along_track_impulse_vs_averaged": along_track_impulse_vs_averaged_cases, "face_share": face_share_cases,
          "mode_reached": mode_reached_cases, "no_firing_after_mode": no_firing_after_mode_cases,
          "telecommand_refused": telecommand_refused_cases, "telemetry_at_least": telemetry_at_least_cases,
