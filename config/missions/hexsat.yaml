@@ -34,6 +34,11 @@ pixel_scheduler:
 hexsat_attitude:
   controller_natural_frequency_rad_s: 0.05  # *assumed*: PD bandwidth; 20 deg errors stay within Eq. 17's torque at 0.55 m
   controller_damping_ratio: 0.9             # *assumed*
+  # Noise is not to be fired at (attitude_controller.hpp, rate_filter.hpp): at 400 km the
+  # DuPS burnt 14 W where the drag needed 2 W, the PD answering the gyro's and the sun
+  # sensors' noise with force-free pixel couples (measured on the rig).
+  controller_attitude_deadband_deg: 0.3     # *assumed*: twice the estimate's ~0.15 deg noise; the pointing need is 5 deg
+  controller_rate_filter_s: 3.0             # *assumed*: noise std / 3.9 at 10 Hz; ~9 deg of phase at omega_n
   tracking_half_window_deg: 2.0             # §2 AGT: tracking window +-2 deg of true anomaly about the target (theta = 0)
   duty_cycle: 0.5                           # *assumed*: zeta, share of the orbit open to AGT cycles (n_cycles, §2)
   energy_integration_steps: 2000            # numerical: samples of the E_op integral over the window (Eqs. 34-35, 38)

@@ -1,7 +1,7 @@
 # hexsat_attitude: HexSat attitude references (Nadir pointing, active ground tracking), the
 # attitude controller, mass properties and the operation-energy analysis. OS-free.
 add_library(hexsat_attitude STATIC
-  attitude_reference.cpp attitude_controller.cpp operation_energy.cpp rigid_body.cpp yaw_turn.cpp)
+  attitude_reference.cpp attitude_controller.cpp operation_energy.cpp rate_filter.cpp rigid_body.cpp yaw_turn.cpp)
 target_include_directories(hexsat_attitude PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # frames: the quaternion convention; pixel_scheduler: platform figures and the DuPS's peak
 # torques (Eqs. 16-17), the limits of the controller's demand.
@@ -20,6 +20,7 @@ if(PIXELRIG_BUILD_TESTS)
     test/attitude_reference_test.cpp
     test/attitude_controller_test.cpp
     test/operation_energy_test.cpp
+    test/rate_filter_test.cpp
     test/yaw_turn_test.cpp)
   if(TARGET hexsat_attitude_config)
     list(APPEND test_sources test/hexsat_attitude_mission_test.cpp)

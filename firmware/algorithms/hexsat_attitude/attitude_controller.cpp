@@ -13,7 +13,8 @@ namespace pixelrig::hexsat_attitude {
 ControllerStatus AttitudeController::init(const pixel_scheduler::SpacecraftConfig& sc,
                                           const ControllerConfig& config) {
   const double wn = config.natural_frequency_rad_s, zeta = config.damping_ratio;
-  if (!std::isfinite(wn) || !(wn > 0.0) || !std::isfinite(zeta) || !(zeta > 0.0)) {
+  if (!std::isfinite(wn) || !(wn > 0.0) || !std::isfinite(zeta) || !(zeta > 0.0) ||
+      !std::isfinite(config.attitude_deadband_rad) || config.attitude_deadband_rad < 0.0) {
     return ControllerStatus::kInvalidConfig;
   }
   inertia_kg_m2_ = principal_inertia_kg_m2(sc);
@@ -25,6 +26,7 @@ ControllerStatus AttitudeController::init(const pixel_scheduler::SpacecraftConfi
   }
   kp_nm_rad_ = inertia_kg_m2_ * (wn * wn);
   kd_nm_s_rad_ = inertia_kg_m2_ * (2.0 * zeta * wn);
+  deadband_rad_ = config.attitude_deadband_rad;
   return ControllerStatus::kOk;
 }
 
@@ -42,7 +44,10 @@ ControllerOutput AttitudeController::update(const ControllerInput& in) const {
   const Eigen::Vector3d feed_forward =
       inertia.cwiseProduct(omega_dot_r - omega_e.cross(omega_r)) +
       w.cross(inertia.cwiseProduct(w));
-  const Eigen::Vector3d pd = -kp_nm_rad_.cwiseProduct(phi) - kd_nm_s_rad_.cwiseProduct(omega_e);
+  const double angle = phi.norm();
+  const Eigen::Vector3d phi_beyond = angle > deadband_rad_ ? Eigen::Vector3d(phi * (1.0 - deadband_rad_ / angle))
+                                                           : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d pd = -kp_nm_rad_.cwiseProduct(phi_beyond) - kd_nm_s_rad_.cwiseProduct(omega_e);
   const Eigen::Vector3d tau = feed_forward + pd;
 
   // Eqs. 16-17: scale the whole vector into |tau_z| <= tau_z,max, |tau_xy| <= tau_xy,max.

@@ -18,6 +18,11 @@
 // as a second-order system of natural frequency omega_n and damping ratio zeta.
 // I from Eq. 2 (rigid_body.hpp).
 //
+// Deadband: the PD acts on the attitude error beyond attitude_deadband_rad, phi (1 -
+// db / |phi|) when |phi| > db and nothing inside it, so the estimate's noise (the sun sensors'
+// 0.5 deg through the attitude filter: ~0.15 deg) is not fired at; the torque is continuous
+// across the edge. The pointing need (5 deg) is far wider. The feed-forward is always on.
+//
 // Saturation: the torque is limited to what the DuPS can make at peak power with its
 // corner pixels: |tau_z| <= Eq. 16, |(tau_x, tau_y)| <= Eq. 17 (dups_capability.hpp). When
 // either binds the whole vector is scaled down (its direction kept) and `saturated` says
@@ -39,6 +44,7 @@ namespace pixelrig::hexsat_attitude {
 struct ControllerConfig {
   double natural_frequency_rad_s;  //!< [rad/s] omega_n of the PD loop
   double damping_ratio;            //!< [-] zeta
+  double attitude_deadband_rad = 0.0;  //!< [rad] error the PD leaves alone, >= 0
 };
 
 struct ControllerInput {
@@ -75,6 +81,7 @@ class AttitudeController {
   Eigen::Vector3d kp_nm_rad_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d kd_nm_s_rad_ = Eigen::Vector3d::Zero();
   double limit_z_nm_ = 0.0, limit_xy_nm_ = 0.0;
+  double deadband_rad_ = 0.0;
 };
 
 }  // namespace pixelrig::hexsat_attitude

@@ -2,6 +2,7 @@
 //   attitude_reference.hpp  Nadir pointing (Eqs. 19-23) and active ground tracking
 //                           (Eqs. 24-30): profiles and the references the controller tracks
 //   attitude_controller.hpp feed-forward + quaternion PD, saturated to Eqs. 16-17
+//   rate_filter.hpp         the gyro's low-pass before the controller's damping
 //   operation_energy.hpp    E_op, the AGT budget and cycle count (Eqs. 34-35, 38), analysis
 //   rigid_body.hpp          mass and inertia (Eq. 2)
 // This header adds the module's configuration, as the mission YAML's `spacecraft:`,
@@ -14,6 +15,7 @@
 #include "attitude_controller.hpp"
 #include "attitude_reference.hpp"
 #include "operation_energy.hpp"
+#include "rate_filter.hpp"
 #include "pixel_layout.hpp"
 #include "rigid_body.hpp"
 
@@ -23,6 +25,7 @@ struct HexsatAttitudeConfig {
   pixel_scheduler::SpacecraftConfig spacecraft;  //!< platform figures (docs/physics.md section 2)
   OrbitConfig orbit;
   ControllerConfig controller;
+  double rate_filter_time_constant_s;     //!< [s] the gyro's low-pass before the PD (rate_filter.hpp)
   double tracking_half_window_rad;        //!< [rad] AGT window half-width (2 deg)
   double duty_cycle;                      //!< [-] zeta of n_cycles
   std::size_t energy_integration_steps;   //!< [-] Simpson intervals of E_op integrals

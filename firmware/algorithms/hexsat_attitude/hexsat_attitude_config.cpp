@@ -67,6 +67,9 @@ HexsatAttitudeConfig load_config(const YAML::Node& mission) {
   c.controller.natural_frequency_rad_s =
       ranged(n, ha, "controller_natural_frequency_rad_s", 0.0, 10.0, true, "rad/s");
   c.controller.damping_ratio = ranged(n, ha, "controller_damping_ratio", 0.0, 10.0, true, "");
+  c.controller.attitude_deadband_rad =
+      ranged(n, ha, "controller_attitude_deadband_deg", 0.0, 5.0, false, "deg") * kPi / 180.0;
+  c.rate_filter_time_constant_s = ranged(n, ha, "controller_rate_filter_s", 0.0, 20.0, false, "s");
   c.tracking_half_window_rad =
       ranged(n, ha, "tracking_half_window_deg", 0.0, 30.0, true, "deg") * kPi / 180.0;
   c.duty_cycle = ranged(n, ha, "duty_cycle", 0.0, 1.0, true, "");

@@ -29,7 +29,8 @@ DupsPointingController::DupsPointingController(const DupsPointingConfig& config,
       p_drag_scale_(parameters.bind("drag_compensation_scale")),
       p_filter_gain_(parameters.bind("attitude_filter_gain")),
       orbit_(config.attitude.orbit.earth_mu_m3_s2),
-      attitude_(config.estimator) {
+      attitude_(config.estimator),
+      rate_filter_(config.attitude.rate_filter_time_constant_s) {
   if (scheduler_.init(config_.scheduler) != pixel_scheduler::InitStatus::kOk) {
     throw std::runtime_error("dups_pointing: the pixel scheduler refuses the HexSat configuration");
   }
@@ -135,7 +136,7 @@ void DupsPointingController::point(const CycleContext& ctx, const CycleTime& whe
     if (d.turn) events_.emit(EventId::kWearLevelTurn, d.steps);
   }
   ref = hexsat_attitude::yawed(ref, wear_.yaw(ctx.time_s));
-  hexsat_attitude::ControllerInput in{ref, attitude_.q_ib(), s.gyro.value};
+  hexsat_attitude::ControllerInput in{ref, attitude_.q_ib(), rate_filter_.value()};
   const hexsat_attitude::ControllerOutput out = controller_.update(in);
   torque_nm_ = out.torque_b_nm;
   attitude_error_rad_ = out.attitude_error_rad;
@@ -230,6 +231,13 @@ void DupsPointingController::run(const CycleContext& ctx) noexcept {
     scheduler_.set_pixel_fuel_kg(r.pixel, reported_kg);
   }
   recorded_ = false;
+  // The gyro's low-pass runs every cycle, so the PD finds it settled when pointing starts.
+  if (input_.healthy(Sensor::kGyro)) {
+    rate_filter_.update(s.gyro.value, ctx.time_s - rate_filter_time_s_);
+    rate_filter_time_s_ = ctx.time_s;
+  } else {
+    rate_filter_.reset();
+  }
   const CycleTime when = cycle_time(ctx);
   navigate(ctx, when);
   last_firings_ = 0;

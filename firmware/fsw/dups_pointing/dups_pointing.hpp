@@ -181,6 +181,8 @@ class DupsPointingController final : public Component, public ModeListener, publ
   navigation::OrbitEstimator orbit_;
   navigation::AttitudeEstimator attitude_;
   hexsat_attitude::AttitudeController controller_;
+  hexsat_attitude::RateFilter rate_filter_;             //!< the gyro before the PD's damping
+  double rate_filter_time_s_ = 0.0;                     //!< [s] its last sample's cycle
   pixel_scheduler::PixelScheduler scheduler_;
   PropellantAccount account_;
   WearLevelling wear_;

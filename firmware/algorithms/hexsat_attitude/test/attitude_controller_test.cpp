@@ -102,6 +102,34 @@ TEST(AttitudeController, SaturatesToEqs16And17AndSaysSo) {
   EXPECT_EQ(c.init(sc, bad), ControllerStatus::kInvalidConfig);
 }
 
+TEST(AttitudeController, ThePdLeavesTheDeadbandAloneAndActsBeyondIt) {
+  const auto sc = physics_md_spacecraft(0.55);
+  ControllerConfig gains = kGains;
+  gains.attitude_deadband_rad = 0.3 * kPi / 180;  // the mission YAML's figure
+  AttitudeController c;
+  ASSERT_EQ(c.init(sc, gains), ControllerStatus::kOk);
+  const Vector3d inertia = c.inertia_kg_m2();
+  const AttitudeReference still{Quaterniond::Identity(), Vector3d::Zero(), Vector3d::Zero()};
+  const double kp_x = inertia.x() * 0.05 * 0.05;
+  // 0.2 deg about x: inside, no torque at all; the error is still reported whole.
+  ControllerOutput out = c.update({still, Quaterniond(Eigen::AngleAxisd(0.2 * kPi / 180, Vector3d::UnitX())),
+                                   Vector3d::Zero()});
+  EXPECT_EQ(out.torque_b_nm.norm(), 0.0);
+  EXPECT_NEAR(out.attitude_error_rad, 0.2 * kPi / 180, 1e-15);
+  // 1 deg: the PD on the 0.7 deg beyond the band, same axis.
+  out = c.update({still, Quaterniond(Eigen::AngleAxisd(1.0 * kPi / 180, Vector3d::UnitX())), Vector3d::Zero()});
+  EXPECT_NEAR(out.torque_b_nm.x(), -kp_x * 0.7 * kPi / 180, 1e-15);
+  EXPECT_NEAR(out.torque_b_nm.tail<2>().norm(), 0.0, 1e-18);
+  // Continuous at the edge: just outside it the torque is nearly nothing.
+  out = c.update({still, Quaterniond(Eigen::AngleAxisd(0.3001 * kPi / 180, Vector3d::UnitX())), Vector3d::Zero()});
+  EXPECT_NEAR(out.torque_b_nm.x(), -kp_x * 0.0001 * kPi / 180, 1e-15);
+  // The damping and the feed-forward are not in the band: a rate error inside it is damped.
+  out = c.update({still, Quaterniond::Identity(), Vector3d(0, 0, 1e-3)});
+  EXPECT_NEAR(out.torque_b_nm.z(), -inertia.z() * 2 * 0.9 * 0.05 * 1e-3, 1e-15);
+  gains.attitude_deadband_rad = -1e-3;
+  EXPECT_EQ(c.init(sc, gains), ControllerStatus::kInvalidConfig);
+}
+
 // Closed loop: the controller at 10 Hz (zero-order hold), the body by RK4 at 50 Hz. The
 // reference comes from the orbit state at each control instant.
 struct ClosedLoop {
