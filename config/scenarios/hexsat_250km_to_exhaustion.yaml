@@ -68,12 +68,14 @@ criteria:
     check: nadir_pointing_error       # any side aft; the tilt only while fsw turns the plate
     from_s: 300.0
     to_s: 6900.0
-    p95_deg: 5.0
+    p95_deg: 1.0                      # measured p95 0.41, max 0.43 deg (0.24 over the short version's [300, 600] s)
+    max_deg: 2.0
   - name: pointing_after
     check: nadir_pointing_error       # in drag_comp_exhausted: the facesheet pixels hold Nadir
     from_s: 7300.0
     to_s: 9000.0
-    p95_deg: 5.0
+    p95_deg: 4.0                      # measured p95 3.03, max 3.22 deg: yaw held by the facesheet pixels alone drifts
+    max_deg: 5.0
   - name: drag_while_authority
     check: drag_compensated           # the DuPS' along-track impulse against the drag's
     from_s: 300.0
@@ -107,7 +109,7 @@ criteria:
     check: dups_energy_vs_equations   # Eqs. 33-35 against what the pixels burned
     from_s: 300.0
     to_s: 5000.0
-    rel_tolerance: 0.3
+    rel_tolerance: 0.15               # measured +4.9 % (-6.2 % over the short version's [300, 600] s)
   - name: propellant_book_agrees
     check: telemetry_at_most          # fsw's propellant book held against the DupsStatus reports
     signal: HkDups.mismatches         # (firmware/fsw/propellant_account): no report off the book
