@@ -767,7 +767,7 @@ def targets_tracked(ctx, c):
         raise NothingToJudge("fsw.ground_tracking.targets is empty: no target to track")
     half = float(_resolve(ctx.mission, ctx.mission["hexsat_attitude"]["tracking_half_window_deg"])) * DEG
     cross_max = float(gt["max_cross_track_deg"]) * DEG
-    radius = float(_resolve(ctx.mission, gt["radius_m"]))
+    radius = float(_resolve(ctx.mission, ctx.mission["earth"]["radius_m"]))   # R_E of Eqs. 24-30
     orbit = ctx.mission["orbit"]
     epoch = ground_track.days_since_j2000(orbit["epoch_utc"])
     tt = float(_resolve(ctx.mission, orbit["tt_minus_utc_s"]))

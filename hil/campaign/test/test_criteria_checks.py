@@ -336,7 +336,7 @@ def _matrix_to_quaternion(m):
     return np.array([q[3], q[0], q[1], q[2]])
 
 
-TRACKING_MISSION = {"fsw": {"ground_tracking": {"max_cross_track_deg": 5.0, "radius_m": 6378137.0}},
+TRACKING_MISSION = {"fsw": {"ground_tracking": {"max_cross_track_deg": 5.0}}, "earth": {"radius_m": 6378137.0},
                     "hexsat_attitude": {"tracking_half_window_deg": 2.0},
                     "orbit": {"epoch_utc": "2025-03-20T12:00:00Z", "tt_minus_utc_s": 69.184}}
 
@@ -378,7 +378,7 @@ def targets_tracked_cases():
     return {PASS: (ctx(_pointing_at(truth, target), mission=mission), c),
             FAIL: (ctx(truth, mission=mission), c),     # Nadir held through the pass: 31 deg off at +-2 deg
             NOTHING: (ctx(truth, mission=TRACKING_MISSION | {"fsw": {"ground_tracking": {
-                "max_cross_track_deg": 5.0, "radius_m": 6378137.0, "targets": []}}}), c)}
+                "max_cross_track_deg": 5.0, "targets": []}}}), c)}
 
 
 def test_a_target_never_passed_fails_by_name():
