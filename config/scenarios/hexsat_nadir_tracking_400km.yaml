@@ -122,7 +122,15 @@ criteria:
     max: 1.05
   - name: altitude_held
     check: mean_altitude_held         # the orbit-mean altitude (the flattening's swing averaged out)
-    max_change_km: 2.0
+    # The issue's +-2 km could not fail: uncompensated, six orbits of this drag (1.2 N s on
+    # the 16.9 kg plate, 0.07 m/s) lower the orbit by 2 dv / n = 123 m. 50 m fails a flight
+    # compensating less than ~60 %; measured 6 m over 20,000 s (`--duration 20000`).
+    max_change_km: 0.05
+    needs_run:
+      s: 13500.0
+      why: >-
+        with no compensation at all the orbit-mean altitude falls 50 m only after 13,500 s
+        (123 m in the six orbits' 33,322 s)
   - name: dups_energy
     check: dups_energy_vs_equations   # Eqs. 33-35 and 38 against what the pixels burned
     from_s: 300.0
@@ -154,4 +162,9 @@ criteria:
   - name: targets_tracked
     check: targets_tracked            # every target of fsw.ground_tracking.targets passed and pointed at
     from_s: 16661.0
+    # Fails today (measured over the first 3,340 s of tracking, `--duration 20000`): each pass
+    # p95 24.5 .. 25.7 deg, about the Nadir plate's 29 deg at the window's edge. fsw's AGT
+    # reference jumps ~39 deg at 1 deg before the window and the PD (omega_n 0.05 rad/s)
+    # needs about a minute to follow; the window lasts 62 s. A preparation slew (docs/physics.md:
+    # "preparation and streamlining each take half the tracking time") is the fix to come.
     p95_deg: 5.0
