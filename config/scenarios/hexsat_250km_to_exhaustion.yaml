@@ -74,7 +74,9 @@ criteria:
     check: nadir_pointing_error       # in drag_comp_exhausted: the facesheet pixels hold Nadir
     from_s: 7300.0
     to_s: 9000.0
-    p95_deg: 4.0                      # measured p95 3.03, max 3.22 deg: yaw held by the facesheet pixels alone drifts
+    # Measured p95 3.03, max 3.22 deg: the facesheet pixels hold the tilt (p95 0.33 deg); the
+    # yaw, with no edge pixel left to turn it, drifts at ~0.003 deg/s.
+    p95_deg: 4.0
     max_deg: 5.0
   - name: drag_while_authority
     check: drag_compensated           # the DuPS' along-track impulse against the drag's
