@@ -279,13 +279,13 @@ def truth_min_at_least(ctx, c):
     battery's state of charge never below the reserve)."""
     col = _p(c, "column", kind=str)
     mn = _p(c, "min")
-    values = ctx.column(col)[_window(ctx, c)]
+    m = _window(ctx, c)
+    values = ctx.column(col)[m]
     if not np.isfinite(values).any():
         raise NothingToJudge(f"{col} was never sampled")
     i = int(np.nanargmin(values))
     v = float(values[i])
-    return v, f">= {mn:g}", c.get("unit", ""), v >= mn, \
-        f"lowest {col} at t = {ctx.t[_window(ctx, c)][i]:.0f} s"
+    return v, f">= {mn:g}", c.get("unit", ""), v >= mn, f"lowest {col} at t = {ctx.t[m][i]:.0f} s"
 
 
 def fraction_at_most(ctx, c):
