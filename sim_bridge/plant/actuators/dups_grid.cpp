@@ -2,7 +2,6 @@
 #include "actuators/dups_grid.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include "pixel_scheduler_config.hpp"
 
@@ -69,11 +68,6 @@ double DupsGrid::demand_w(double t_s, double dt_s) const {
   return w;
 }
 
-namespace {
-// Edge pixels thrust in the plate's plane (pixel_layout.hpp), facesheet pixels along +-z.
-bool edge_pixel(const Eigen::Vector3d& thrust_direction_b) { return std::abs(thrust_direction_b.z()) < 1e-9; }
-}  // namespace
-
 ActuatorOutput DupsGrid::step(double t_s, double dt_s, double power_fraction,
                               const Eigen::Vector3d& flight_direction_b) {
   ActuatorOutput out;
@@ -89,7 +83,7 @@ ActuatorOutput DupsGrid::step(double t_s, double dt_s, double power_fraction,
     const double share = fire_s / dt_s;
     const Eigen::Vector3d direction = table_->thrust_direction_b(f.pixel);
     out.add_point_force(direction * (sc.thrust_to_power_n_w * power_w * share), table_->pixel(f.pixel).position_b_m);
-    if (edge_pixel(direction)) {
+    if (edge_pixel(f.pixel)) {
       edge_impulse_at_cosine_n_s_ +=
           sc.thrust_to_power_n_w * power_w * fire_s * std::max(0.0, direction.dot(flight_direction_b));
     }
@@ -142,11 +136,14 @@ double DupsGrid::fuel_remaining_kg() const {
   return kg;
 }
 
+bool DupsGrid::edge_pixel(std::size_t pixel) const {
+  return table_->line(table_->pixel(pixel).line).kind == pixel_scheduler::LineKind::kEdgeHalfSide;
+}
+
 double DupsGrid::edge_impulse_left_n_s() const {
   double kg = 0.0;
   for (std::size_t i = 0; i < table_->size(); ++i) {
-    const pixel_scheduler::Pixel& px = table_->pixel(i);
-    if (px.health != pixel_scheduler::PixelHealth::kFailed && edge_pixel(table_->thrust_direction_b(i))) kg += px.fuel_kg;
+    if (table_->usable(i) && edge_pixel(i)) kg += table_->pixel(i).fuel_kg;
   }
   const auto& sc = config_.spacecraft;
   return sc.thrust_to_power_n_w * kg / sc.mass_flow_per_power_kg_s_w;

@@ -89,6 +89,8 @@ class DupsGrid {
     double until_s;
   };
 
+  //! The table's own line kind: an edge half-side (in-plane thrust), not a facesheet.
+  bool edge_pixel(std::size_t pixel) const;
   //! [s] how long f fires within [t_s, t_s + dt_s) at power_fraction of its power (0: not).
   double fire_time_s(const Firing& f, double t_s, double dt_s, double power_fraction) const;
 
